@@ -1,0 +1,31 @@
+// vita: the command-line program of the vita toolkit. Subcommands register themselves
+// (see registry.hpp); `vita --help` lists them and `vita <command> --help` documents each.
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include <vita/version.hpp>
+
+#include "registry.hpp"
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"vita: reliable traversability estimation from a single RGB image"};
+    app.set_version_flag("--version", vita::version_string);
+    app.require_subcommand(1);
+    auto commands = vita::app::registry();
+    std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+    for (const auto& c : commands)
+        c.add(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "vita: error: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

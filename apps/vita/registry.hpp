@@ -1,0 +1,30 @@
+#pragma once
+// Registration of the `vita` subcommands. Each cmd_<name>.cpp registers itself with
+//   static const vita::app::registrar reg{"name", &add_name};
+// so that adding a subcommand touches no other file. main() adds them in name order.
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace vita::app {
+
+struct command
+{
+    std::string name;
+    void (*add)(CLI::App& parent);  ///< adds the subcommand (options and callback) to `parent`
+};
+
+inline std::vector<command>& registry()
+{
+    static std::vector<command> commands;
+    return commands;
+}
+
+struct registrar
+{
+    registrar(std::string name, void (*add)(CLI::App&)) { registry().push_back({std::move(name), add}); }
+};
+
+}  // namespace vita::app

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages that vita's build, tests, benchmarks and demo need (as root, or
+# with sudo). Idempotent: packages already present are not reinstalled and apt is not touched at all.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build ccache pkg-config
+  libeigen3-dev xtensor-dev xtl-dev libxsimd-dev
+  catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libfmt-dev
+  libopencv-dev zlib1g-dev
+  libtorch-dev libopenblas0-pthread        # LibTorch calls the system BLAS: OpenBLAS, not the reference BLAS
+  python3-torch python3-numpy              # optional reference rows in bench/ and fixture cross-checks
+)
+if [[ "${VITA_WITH_TORCH:-AUTO}" == "OFF" ]]; then
+  packages=("${packages[@]/libtorch-dev/}")
+  packages=("${packages[@]/python3-torch/}")
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  [[ -z "$p" ]] && continue
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "vita setup: installing ${missing[*]}"
+  SUDO=""
+  [[ $(id -u) -ne 0 ]] && SUDO="sudo"
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+else
+  echo "vita setup: all Debian packages present"
+fi

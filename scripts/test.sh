@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The whole test suite on a fresh Debian 12 machine: installs what is missing, configures, builds
+# and runs ctest in two configurations:
+#   1. build/release   Release, LibTorch backend and model when LibTorch is installed (AUTO)
+#   2. build/sanitize  Debug + AddressSanitizer/UndefinedBehaviorSanitizer, VITA_WITH_TORCH=OFF
+# Environment: VITA_TEST_CONFIGS="release sanitize" (the default) selects the configurations,
+#              VITA_JOBS (default: nproc) the build parallelism.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+bash "$root/scripts/setup-debian.sh"
+jobs=${VITA_JOBS:-$(nproc)}
+configs=${VITA_TEST_CONFIGS:-release sanitize}
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+
+for config in $configs; do
+  case $config in
+    release)  args=(-DCMAKE_BUILD_TYPE=Release -DVITA_WITH_TORCH=AUTO) ;;
+    sanitize) args=(-DCMAKE_BUILD_TYPE=Debug -DVITA_SANITIZE=ON -DVITA_WITH_TORCH=OFF -DVITA_BUILD_BENCH=OFF) ;;
+    *) echo "unknown configuration '$config' (release, sanitize)" >&2; exit 2 ;;
+  esac
+  echo "=== vita tests: $config"
+  cmake -S "$root" -B "$root/build/$config" -G Ninja "${launcher[@]}" "${args[@]}"
+  cmake --build "$root/build/$config" -j "$jobs"
+  (cd "$root/build/$config" && ctest --output-on-failure -j "$jobs")
+done

@@ -1,0 +1,60 @@
+# The test suite: one Catch2 main (tests/main.cpp) per test program.
+#  - vita_tests:        every tests/<concern>/test_*.cpp except tests/nn/ (the backend-neutral core,
+#                       typed over the Eigen and xtensor backends, plus the torch backend when present)
+#  - vita_torch_tests:  tests/nn/test_*.cpp (the SAM2 / ViTA modules), only with LibTorch
+# Test files are picked up by folder, so adding a test touches no CMake file.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+set(VITA_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+file(GLOB VITA_CORE_TEST_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/backend/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/loss/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/strategy/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/uncertainty/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fusion/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/metrics/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/geometry/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/io/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/synth/test_*.cpp)
+
+add_executable(vita_tests main.cpp ${VITA_CORE_TEST_SOURCES})
+target_include_directories(vita_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(vita_tests PRIVATE VITA_TEST_DATA_DIR="${VITA_TEST_DATA_DIR}")
+target_link_libraries(vita_tests PRIVATE vita::vita Catch2::Catch2)
+if(VITA_HAS_TORCH)
+  # The torch backend takes part in the typed tests; one precompiled header keeps the build time sane.
+  target_link_libraries(vita_tests PRIVATE vita::torch)
+  target_precompile_headers(vita_tests PRIVATE <torch/types.h> <catch2/catch.hpp>)
+else()
+  target_precompile_headers(vita_tests PRIVATE <catch2/catch.hpp>)
+endif()
+if(VITA_HAS_OPENCV)
+  target_link_libraries(vita_tests PRIVATE vita::opencv)
+endif()
+vita_project_target(vita_tests)
+catch_discover_tests(vita_tests TEST_PREFIX "core: " PROPERTIES TIMEOUT 600)
+
+if(VITA_HAS_TORCH)
+  file(GLOB VITA_TORCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/nn/test_*.cpp)
+  if(VITA_TORCH_TEST_SOURCES)
+    add_executable(vita_torch_tests main.cpp ${VITA_TORCH_TEST_SOURCES})
+    target_include_directories(vita_torch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(vita_torch_tests PRIVATE VITA_TEST_DATA_DIR="${VITA_TEST_DATA_DIR}")
+    target_link_libraries(vita_torch_tests PRIVATE vita::torch Catch2::Catch2)
+    target_precompile_headers(vita_torch_tests PRIVATE <torch/torch.h> <catch2/catch.hpp>)
+    # Fewer, larger translation units: torch headers dominate the compile time.
+    set_target_properties(vita_torch_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+    vita_project_target(vita_torch_tests)
+    catch_discover_tests(vita_torch_tests TEST_PREFIX "nn: " PROPERTIES TIMEOUT 900)
+  endif()
+endif()
+
+# Every public header compiles on its own.
+add_subdirectory(headers)
+# An outside project consumes the installed package.
+add_subdirectory(package)
+# Every static_assert message has a compile-fail test.
+add_subdirectory(compile_fail)
