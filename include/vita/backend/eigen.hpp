@@ -1,0 +1,419 @@
+#pragma once
+/// @file
+/// The Eigen backend: values are row-major `Eigen::Tensor<T, N, Eigen::RowMajor>` (owning, the
+/// results of every primitive) and `Eigen::TensorMap` of them (zero-copy views of the caller's
+/// buffers, see `view`). `T` is float or double. Every primitive returns an evaluated tensor; no
+/// primitive returns an expression that refers to its arguments.
+///
+/// Reductions accumulate in double whatever `T` is (see docs/backends.md).
+///
+/// @code
+/// float buf[6] = {...};
+/// auto x = vita::backend::eigen::view(buf, std::array<Eigen::Index, 2>{2, 3});  // TensorMap, no copy
+/// auto p = vita::backend::eigen::sigmoid(x);                                     // Eigen::Tensor<float, 2, RowMajor>
+/// @endcode
+
+#include <unsupported/Eigen/CXX11/Tensor>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+#include <vector>
+
+#include <vita/backend/backend.hpp>
+#include <vita/backend/scalar_math.hpp>
+#include <vita/backend/strided.hpp>
+#include <vita/core/error.hpp>
+#include <vita/core/shape.hpp>
+
+namespace vita::backend {
+
+namespace detail {
+
+template <class T>
+struct is_eigen_tensor : std::false_type
+{
+};
+template <class S, int N, class I>
+struct is_eigen_tensor<Eigen::Tensor<S, N, Eigen::RowMajor, I>> : std::true_type
+{
+};
+template <class S, int N, class I, int Options, template <class> class MakePointer>
+struct is_eigen_tensor<Eigen::TensorMap<Eigen::Tensor<S, N, Eigen::RowMajor, I>, Options, MakePointer>>
+    : std::true_type
+{
+};
+
+template <class X>
+using eigen_scalar_t = std::remove_const_t<typename Eigen::internal::traits<X>::Scalar>;
+template <class X>
+inline constexpr int eigen_rank_v = Eigen::internal::traits<X>::NumDimensions;
+
+}  // namespace detail
+
+/// Primitives over row-major Eigen tensors (see docs/backends.md for the contract).
+struct eigen
+{
+    template <class X>
+    using scalar_type = detail::eigen_scalar_t<X>;
+
+    /// The owning result type of rank N.
+    template <class T, int N>
+    using tensor = Eigen::Tensor<T, N, Eigen::RowMajor>;
+
+    // --- introspection and conversion ---------------------------------------------------------
+
+    template <class X>
+    static shape_t shape(const X& x)
+    {
+        shape_t s(detail::eigen_rank_v<X>);
+        for (int i = 0; i < detail::eigen_rank_v<X>; ++i)
+            s[i] = x.dimension(i);
+        return s;
+    }
+
+    /// A zero-copy view of `n` row-major values at `data`.
+    template <class T, std::size_t N>
+    static auto view(T* data, const std::array<Eigen::Index, N>& dims)
+    {
+        return Eigen::TensorMap<Eigen::Tensor<T, static_cast<int>(N), Eigen::RowMajor>>(data, dims);
+    }
+
+    template <class X>
+    static auto eval(const X& x)
+    {
+        return tensor<scalar_type<X>, detail::eigen_rank_v<X>>(x);
+    }
+
+    /// A contiguous row-major host copy of `x`, converted to `T`.
+    template <class T, class X>
+    static std::vector<T> to_host(const X& x)
+    {
+        return std::vector<T>(x.data(), x.data() + x.size());
+    }
+
+    /// A tensor of `shape` holding `values`; `like` fixes the rank and element type.
+    template <class X, class T>
+    static auto from_host(const std::vector<T>& values, const shape_t& shape, const X&)
+    {
+        constexpr int N = detail::eigen_rank_v<X>;
+        if (static_cast<int>(shape.size()) != N || vita::numel(shape) != static_cast<std::int64_t>(values.size()))
+            throw shape_error("from_host: " + std::to_string(values.size()) + " values do not fill shape " +
+                              to_string(shape) + " of rank " + std::to_string(N));
+        std::array<Eigen::Index, N> dims{};
+        for (int i = 0; i < N; ++i)
+            dims[i] = shape[i];
+        tensor<scalar_type<X>, N> out(dims);
+        std::transform(values.begin(), values.end(), out.data(), [](T v) { return static_cast<scalar_type<X>>(v); });
+        return out;
+    }
+
+    template <class X>
+    static auto full_like(const X& x, double value)
+    {
+        auto out = eval(x);
+        out.setConstant(static_cast<scalar_type<X>>(value));
+        return out;
+    }
+
+    template <class X>
+    static double item(const X& x)
+    {
+        if (x.size() != 1)
+            throw shape_error("item: expected a single value but got shape " + to_string(shape(x)));
+        return static_cast<double>(x.data()[0]);
+    }
+
+    template <class X>
+    static bool all_finite(const X& x)
+    {
+        return std::all_of(x.data(), x.data() + x.size(), [](auto v) { return std::isfinite(v); });
+    }
+
+    template <class X>
+    static X stop_gradient(X x)
+    {
+        return x;
+    }
+
+    // --- element-wise -------------------------------------------------------------------------
+
+    template <class X, class F>
+    static auto map(const X& x, F f)
+    {
+        return tensor<scalar_type<X>, detail::eigen_rank_v<X>>(x.unaryExpr(f));
+    }
+
+    template <class X> static auto neg(const X& x) { return eval(-x); }
+    template <class X> static auto exp(const X& x) { return eval(x.exp()); }
+    template <class X> static auto log(const X& x) { return eval(x.log()); }
+    template <class X> static auto log1p(const X& x) { return eval(x.log1p()); }
+    template <class X> static auto abs(const X& x) { return eval(x.abs()); }
+    template <class X> static auto sqrt(const X& x) { return eval(x.sqrt()); }
+    template <class X> static auto square(const X& x) { return eval(x.square()); }
+    template <class X> static auto sigmoid(const X& x) { return map(x, scalar_math::sigmoid<scalar_type<X>>); }
+    template <class X> static auto log_sigmoid(const X& x) { return map(x, scalar_math::log_sigmoid<scalar_type<X>>); }
+    template <class X> static auto sign(const X& x) { return map(x, scalar_math::sign<scalar_type<X>>); }
+
+    template <class X>
+    static auto pow(const X& x, double p)
+    {
+        const auto e = static_cast<scalar_type<X>>(p);
+        return map(x, [e](scalar_type<X> v) { return std::pow(v, e); });
+    }
+
+    template <class X>
+    static auto clamp(const X& x, double lo, double hi)
+    {
+        using T = scalar_type<X>;
+        const T l = static_cast<T>(lo), h = static_cast<T>(hi);
+        return map(x, [l, h](T v) { return std::min(std::max(v, l), h); });
+    }
+
+    template <class A, class Bv, std::enable_if_t<!std::is_arithmetic_v<Bv> && !std::is_arithmetic_v<A>, int> = 0>
+    static auto add(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto v) { return u + v; }); }
+    template <class A, class Bv, std::enable_if_t<!std::is_arithmetic_v<Bv> && !std::is_arithmetic_v<A>, int> = 0>
+    static auto sub(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto v) { return u - v; }); }
+    template <class A, class Bv, std::enable_if_t<!std::is_arithmetic_v<Bv> && !std::is_arithmetic_v<A>, int> = 0>
+    static auto mul(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto v) { return u * v; }); }
+    template <class A, class Bv, std::enable_if_t<!std::is_arithmetic_v<Bv> && !std::is_arithmetic_v<A>, int> = 0>
+    static auto div(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto v) { return u / v; }); }
+    template <class A, class Bv, std::enable_if_t<!std::is_arithmetic_v<Bv> && !std::is_arithmetic_v<A>, int> = 0>
+    static auto maximum(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto v) { return std::max(u, v); }); }
+    template <class A, class Bv, std::enable_if_t<!std::is_arithmetic_v<Bv> && !std::is_arithmetic_v<A>, int> = 0>
+    static auto minimum(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto v) { return std::min(u, v); }); }
+
+    template <class X> static auto add(const X& x, double s) { return map(x, [c = cast<X>(s)](auto v) { return v + c; }); }
+    template <class X> static auto add(double s, const X& x) { return add(x, s); }
+    template <class X> static auto sub(const X& x, double s) { return map(x, [c = cast<X>(s)](auto v) { return v - c; }); }
+    template <class X> static auto sub(double s, const X& x) { return map(x, [c = cast<X>(s)](auto v) { return c - v; }); }
+    template <class X> static auto mul(const X& x, double s) { return map(x, [c = cast<X>(s)](auto v) { return v * c; }); }
+    template <class X> static auto mul(double s, const X& x) { return mul(x, s); }
+    template <class X> static auto div(const X& x, double s) { return map(x, [c = cast<X>(s)](auto v) { return v / c; }); }
+    template <class X> static auto div(double s, const X& x) { return map(x, [c = cast<X>(s)](auto v) { return c / v; }); }
+    template <class X> static auto maximum(const X& x, double s) { return map(x, [c = cast<X>(s)](auto v) { return std::max(v, c); }); }
+    template <class X> static auto minimum(const X& x, double s) { return map(x, [c = cast<X>(s)](auto v) { return std::min(v, c); }); }
+
+    /// 1 where x > s, else 0 (same element type).
+    template <class X>
+    static auto greater(const X& x, double s)
+    {
+        return map(x, [c = cast<X>(s)](auto v) { return v > c ? scalar_type<X>(1) : scalar_type<X>(0); });
+    }
+
+    /// 1 where x == s, else 0.
+    template <class X>
+    static auto equal(const X& x, double s)
+    {
+        return map(x, [c = cast<X>(s)](auto v) { return v == c ? scalar_type<X>(1) : scalar_type<X>(0); });
+    }
+
+    /// a where mask is nonzero, else b (a true select: NaN in the unselected operand stays out).
+    template <class M, class A, class Bv>
+    static auto where(const M& mask, const A& a, const Bv& b)
+    {
+        check_same(mask, a, "where");
+        check_same(mask, b, "where");
+        auto out = eval(a);
+        const auto* m = mask.data();
+        const auto* pb = b.data();
+        auto* o = out.data();
+        for (Eigen::Index i = 0; i < out.size(); ++i)
+            if (m[i] == 0)
+                o[i] = pb[i];
+        return out;
+    }
+
+    // --- reductions (accumulated in double) ---------------------------------------------------
+
+    template <class X>
+    static auto sum(const X& x)
+    {
+        tensor<scalar_type<X>, 0> out;
+        out() = static_cast<scalar_type<X>>(accumulate(x));
+        return out;
+    }
+    template <class X>
+    static auto mean(const X& x)
+    {
+        tensor<scalar_type<X>, 0> out;
+        out() = static_cast<scalar_type<X>>(accumulate(x) / static_cast<double>(x.size()));
+        return out;
+    }
+    template <class X>
+    static auto max(const X& x)
+    {
+        nonempty(x, "max");
+        tensor<scalar_type<X>, 0> out;
+        out() = *std::max_element(x.data(), x.data() + x.size());
+        return out;
+    }
+    template <class X>
+    static auto min(const X& x)
+    {
+        nonempty(x, "min");
+        tensor<scalar_type<X>, 0> out;
+        out() = *std::min_element(x.data(), x.data() + x.size());
+        return out;
+    }
+
+    template <class X> static auto sum(const X& x, int axis) { return reduce_axis(x, axis, reduction::sum); }
+    template <class X> static auto mean(const X& x, int axis) { return reduce_axis(x, axis, reduction::mean); }
+    template <class X> static auto max(const X& x, int axis) { return reduce_axis(x, axis, reduction::max); }
+    template <class X> static auto min(const X& x, int axis) { return reduce_axis(x, axis, reduction::min); }
+
+    // --- shape manipulation -------------------------------------------------------------------
+
+    /// Inserts `axis` into `x` and repeats it to the shape of `like` (x's shape is like's without axis).
+    template <class X, class Like>
+    static auto expand(const X& x, int axis, const Like& like)
+    {
+        constexpr int N = detail::eigen_rank_v<Like>;
+        static_assert(detail::eigen_rank_v<X> + 1 == N, "vita: expand needs x of rank one less than like");
+        const auto ls = shape(like);
+        const int a = detail::normalize_axis(axis, ls.size());
+        shape_t expect = ls;
+        expect.erase(expect.begin() + a);
+        if (shape(x) != expect)
+            throw shape_error("expand: x has shape " + to_string(shape(x)) + " but expected " + to_string(expect) +
+                              " to expand along axis " + std::to_string(a) + " to " + to_string(ls));
+        std::array<Eigen::Index, N> reshaped{}, bcast{};
+        for (int i = 0, j = 0; i < N; ++i) {
+            reshaped[i] = i == a ? 1 : x.dimension(j++);
+            bcast[i] = i == a ? ls[a] : 1;
+        }
+        return tensor<scalar_type<X>, N>(x.reshape(reshaped).broadcast(bcast));
+    }
+
+    /// Stacks equally shaped tensors along a new axis.
+    template <class X>
+    static auto stack(const std::vector<X>& parts, int axis)
+    {
+        constexpr int N = detail::eigen_rank_v<X>;
+        if (parts.empty())
+            throw shape_error("stack: no tensors to stack");
+        const auto s0 = shape(parts.front());
+        std::vector<const scalar_type<X>*> ptrs;
+        for (const auto& p : parts) {
+            if (shape(p) != s0)
+                throw shape_error("stack: tensors have shapes " + to_string(s0) + " and " + to_string(shape(p)));
+            ptrs.push_back(p.data());
+        }
+        shape_t out_shape = s0;
+        const int a = detail::normalize_axis(axis, s0.size() + 1);
+        out_shape.insert(out_shape.begin() + a, static_cast<std::int64_t>(parts.size()));
+        std::array<Eigen::Index, N + 1> dims{};
+        for (int i = 0; i <= N; ++i)
+            dims[i] = out_shape[i];
+        tensor<scalar_type<X>, N + 1> out(dims);
+        detail::stack_into(ptrs, out.data(), detail::axis_split(out_shape, a));
+        return out;
+    }
+
+    /// 1 at the first minimum along `axis`, 0 elsewhere (the winner of winner-takes-all).
+    template <class X>
+    static auto one_hot_argmin(const X& x, int axis)
+    {
+        const auto s = shape(x);
+        auto out = eval(x);
+        detail::one_hot_argmin(x.data(), out.data(), detail::axis_split(s, detail::normalize_axis(axis, s.size())));
+        return out;
+    }
+
+private:
+    enum class reduction { sum, mean, max, min };
+
+    template <class X>
+    static scalar_type<X> cast(double s)
+    {
+        return static_cast<scalar_type<X>>(s);
+    }
+
+    template <class X>
+    static void nonempty(const X& x, const char* what)
+    {
+        if (x.size() == 0)
+            throw shape_error(std::string(what) + ": the tensor is empty");
+    }
+
+    template <class A, class Bv>
+    static void check_same(const A& a, const Bv& b, const char* what)
+    {
+        if (shape(a) != shape(b))
+            throw shape_error(std::string(what) + ": operands have shapes " + to_string(shape(a)) + " and " +
+                              to_string(shape(b)));
+    }
+
+    template <class A, class Bv, class F>
+    static auto zip(const A& a, const Bv& b, F f)
+    {
+        static_assert(std::is_same_v<scalar_type<A>, scalar_type<Bv>>, "vita: operands must have the same element type");
+        check_same(a, b, "element-wise operation");
+        return tensor<scalar_type<A>, detail::eigen_rank_v<A>>(a.binaryExpr(b, f));
+    }
+
+    template <class X>
+    static double accumulate(const X& x)
+    {
+        double s = 0;
+        for (Eigen::Index i = 0; i < x.size(); ++i)
+            s += static_cast<double>(x.data()[i]);
+        return s;
+    }
+
+    template <class X>
+    static auto reduce_axis(const X& x, int axis, reduction r)
+    {
+        constexpr int N = detail::eigen_rank_v<X>;
+        static_assert(N >= 1, "vita: cannot reduce a rank-0 tensor along an axis");
+        using T = scalar_type<X>;
+        const auto s = shape(x);
+        const int a = detail::normalize_axis(axis, s.size());
+        const detail::axis_split sp(s, a);
+        if (sp.n == 0 && (r == reduction::max || r == reduction::min))
+            throw shape_error("reduction: axis " + std::to_string(a) + " of shape " + to_string(s) + " is empty");
+        std::array<Eigen::Index, N - 1> dims{};
+        for (int i = 0, j = 0; i < N; ++i)
+            if (i != a)
+                dims[j++] = s[i];
+        tensor<T, N - 1> out(dims);
+        const T* in = x.data();
+        T* o = out.data();
+        std::vector<double> acc(static_cast<std::size_t>(sp.inner));
+        for (std::int64_t outer = 0; outer < sp.outer; ++outer) {
+            const T* block = in + outer * sp.n * sp.inner;
+            T* dst = o + outer * sp.inner;
+            if (r == reduction::sum || r == reduction::mean) {
+                std::fill(acc.begin(), acc.end(), 0.0);
+                for (std::int64_t k = 0; k < sp.n; ++k)
+                    for (std::int64_t i = 0; i < sp.inner; ++i)
+                        acc[i] += static_cast<double>(block[k * sp.inner + i]);
+                const double scale = r == reduction::mean ? 1.0 / static_cast<double>(sp.n) : 1.0;
+                for (std::int64_t i = 0; i < sp.inner; ++i)
+                    dst[i] = static_cast<T>(acc[i] * scale);
+            } else {
+                std::copy(block, block + sp.inner, dst);
+                for (std::int64_t k = 1; k < sp.n; ++k)
+                    for (std::int64_t i = 0; i < sp.inner; ++i) {
+                        const T v = block[k * sp.inner + i];
+                        dst[i] = r == reduction::max ? std::max(dst[i], v) : std::min(dst[i], v);
+                    }
+            }
+        }
+        return out;
+    }
+};
+
+}  // namespace vita::backend
+
+namespace vita {
+
+template <class X>
+struct backend_for<X, std::enable_if_t<backend::detail::is_eigen_tensor<X>::value>>
+{
+    using type = backend::eigen;
+};
+
+}  // namespace vita
