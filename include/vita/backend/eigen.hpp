@@ -312,6 +312,40 @@ struct eigen
         return out;
     }
 
+    /// Repeats `x` over the trailing axes of `like` (x's shape is a prefix of like's shape):
+    /// broadcasts a per-image value (B, K) over its pixels (B, K, H, W).
+    template <class X, class Like>
+    static auto expand_trailing(const X& x, const Like& like)
+    {
+        constexpr int N = detail::eigen_rank_v<Like>;
+        constexpr int M = detail::eigen_rank_v<X>;
+        static_assert(M <= N, "vita: expand_trailing needs x of rank at most that of like");
+        const auto ls = shape(like);
+        if (shape(x) != shape_t(ls.begin(), ls.begin() + M))
+            throw shape_error("expand_trailing: x has shape " + to_string(shape(x)) + " which is not a prefix of " +
+                              to_string(ls));
+        std::array<Eigen::Index, N> reshaped{}, bcast{};
+        for (int i = 0; i < N; ++i) {
+            reshaped[i] = i < M ? ls[i] : 1;
+            bcast[i] = i < M ? 1 : ls[i];
+        }
+        return tensor<scalar_type<X>, N>(x.reshape(reshaped).broadcast(bcast));
+    }
+
+    /// The slice `index` along `axis` (rank − 1), copied.
+    template <class X>
+    static auto select(const X& x, int axis, std::int64_t index)
+    {
+        constexpr int N = detail::eigen_rank_v<X>;
+        static_assert(N >= 1, "vita: cannot select from a rank-0 tensor");
+        const auto s = shape(x);
+        const int a = detail::normalize_axis(axis, s.size());
+        if (index < 0 || index >= s[a])
+            throw shape_error("select: index " + std::to_string(index) + " is out of range for axis " +
+                              std::to_string(a) + " of shape " + to_string(s));
+        return tensor<scalar_type<X>, N - 1>(x.chip(index, a));
+    }
+
     /// 1 at the first minimum along `axis`, 0 elsewhere (the winner of winner-takes-all).
     template <class X>
     static auto one_hot_argmin(const X& x, int axis)
@@ -414,6 +448,16 @@ template <class X>
 struct backend_for<X, std::enable_if_t<backend::detail::is_eigen_tensor<X>::value>>
 {
     using type = backend::eigen;
+};
+
+}  // namespace vita
+
+namespace vita {
+
+template <class X>
+struct static_rank<X, std::enable_if_t<backend::detail::is_eigen_tensor<X>::value>>
+    : std::integral_constant<int, backend::detail::eigen_rank_v<X>>
+{
 };
 
 }  // namespace vita

@@ -166,6 +166,29 @@ struct torch
         return ::torch::stack(parts, axis);
     }
 
+    /// Repeats `x` over the trailing axes of `like` (x's shape is a prefix of like's shape).
+    static tensor_type expand_trailing(const tensor_type& x, const tensor_type& like)
+    {
+        const auto ls = shape(like);
+        const auto xs = shape(x);
+        if (xs.size() > ls.size() || xs != shape_t(ls.begin(), ls.begin() + xs.size()))
+            throw shape_error("expand_trailing: x has shape " + to_string(xs) + " which is not a prefix of " +
+                              to_string(ls));
+        shape_t reshaped(ls.size(), 1);
+        std::copy(xs.begin(), xs.end(), reshaped.begin());
+        return x.reshape(reshaped).expand(like.sizes());
+    }
+
+    /// The slice `index` along `axis` (rank − 1), a view.
+    static tensor_type select(const tensor_type& x, int axis, std::int64_t index)
+    {
+        const auto a = checked_axis(x, axis);
+        if (index < 0 || index >= x.size(a))
+            throw shape_error("select: index " + std::to_string(index) + " is out of range for axis " +
+                              std::to_string(a) + " of shape " + to_string(shape(x)));
+        return x.select(a, index);
+    }
+
     static tensor_type one_hot_argmin(const tensor_type& x, int axis)
     {
         const auto a = checked_axis(x, axis);

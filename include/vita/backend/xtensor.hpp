@@ -266,6 +266,41 @@ struct xtensor
         return out;
     }
 
+    /// Repeats `x` over the trailing axes of `like` (x's shape is a prefix of like's shape).
+    template <class X, class Like>
+    static auto expand_trailing(const X& x, const Like& like)
+    {
+        const auto ls = shape(like);
+        const auto xs = shape(x);
+        if (xs.size() > ls.size() || xs != shape_t(ls.begin(), ls.begin() + xs.size()))
+            throw shape_error("expand_trailing: x has shape " + to_string(xs) + " which is not a prefix of " +
+                              to_string(ls));
+        std::vector<std::size_t> reshaped(ls.size(), 1);
+        std::copy(xs.begin(), xs.end(), reshaped.begin());
+        auto e = eval(x);
+        e.reshape(reshaped);
+        return eval(xt::broadcast(e, like.shape()));
+    }
+
+    /// The slice `index` along `axis` (rank − 1), copied.
+    template <class X>
+    static auto select(const X& x, int axis, std::int64_t index)
+    {
+        const auto s = shape(x);
+        const int a = detail::normalize_axis(axis, s.size());
+        if (index < 0 || index >= s[a])
+            throw shape_error("select: index " + std::to_string(index) + " is out of range for axis " +
+                              std::to_string(a) + " of shape " + to_string(s));
+        const auto in = eval(x);
+        const detail::axis_split sp(s, a);
+        shape_t out_shape = s;
+        out_shape.erase(out_shape.begin() + a);
+        array<scalar_type<X>> out = array<scalar_type<X>>::from_shape(std::vector<std::size_t>(out_shape.begin(), out_shape.end()));
+        for (std::int64_t o = 0; o < sp.outer; ++o)
+            std::copy_n(in.data() + (o * sp.n + index) * sp.inner, sp.inner, out.data() + o * sp.inner);
+        return out;
+    }
+
     template <class X>
     static auto one_hot_argmin(const X& x, int axis)
     {

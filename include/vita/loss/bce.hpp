@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// Sigmoid binary cross-entropy from logits.
+
+#include <vita/backend/backend.hpp>
+#include <vita/loss/pixel_loss.hpp>
+
+namespace vita::loss {
+
+/// Binary cross-entropy on logits, numerically stable for any finite logit.
+///
+/// \f[ \ell(x, y) = -\big(y \log\sigma(x) + (1-y)\log\sigma(-x)\big),\qquad
+///     \frac{\partial\ell}{\partial x} = \sigma(x) - y, \f]
+/// with \f$\log\sigma\f$ evaluated as \f$\min(x,0) - \log(1 + e^{-|x|})\f$. The gradient is written
+/// from \f$\sigma\f$ directly, so it is exact at \f$x = 0\f$ (differentiating the |x| form is not).
+/// Per image: the mean over its valid pixels (target ≠ 255 and `valid` ≠ 0); see pixel_loss.hpp.
+///
+/// Shapes: logits (B, K, H, W) or (B, H, W); target and valid the same or without the K axis.
+///
+/// @code
+/// auto per_image = vita::loss::bce{}.per_image(logits, target);          // (B, K)
+/// auto [value, grad] = vita::loss::bce{}.value_and_grad(logits, target);
+/// @endcode
+struct bce : pixel_loss<bce, binary_target>
+{
+    void check() const {}
+
+    /// Element-wise loss for targets in {0, 1} of the logits' shape.
+    template <class L, class Y>
+    auto pixelwise(const L& x, const Y& y) const
+    {
+        using B = backend_for_t<L>;
+        return B::neg(B::add(B::mul(y, B::log_sigmoid(x)), B::mul(B::sub(1.0, y), B::log_sigmoid(B::neg(x)))));
+    }
+
+    /// d pixelwise / d x.
+    template <class L, class Y>
+    auto pixelwise_grad(const L& x, const Y& y) const
+    {
+        using B = backend_for_t<L>;
+        return B::sub(B::sigmoid(x), y);
+    }
+};
+
+}  // namespace vita::loss
