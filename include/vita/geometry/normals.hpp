@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// Surface normals of a point image by finite differences (the paper: "surface normals obtained
+/// via central differences"), with explicit rules at the image border, next to invalid pixels and
+/// across occlusion edges.
+///
+/// At pixel (r, c) with point \f$\mathbf p_{rc}\f$ the tangents are the central differences
+/// \f[ \mathbf t_u = \mathbf p_{r,c+1} - \mathbf p_{r,c-1},\quad \mathbf t_v = \mathbf p_{r+1,c} - \mathbf p_{r-1,c},
+///     \qquad \mathbf n_{rc} = \frac{\mathbf t_u \times \mathbf t_v}{\|\mathbf t_u \times \mathbf t_v\|}. \f]
+/// For the pseudo-3D points (u', v', d) this is \f$\mathbf n \propto (-\partial d/\partial u', -\partial d/\partial v', 1)\f$.
+
+#include <cstdint>
+#include <optional>
+
+#include <vita/geometry/vec3.hpp>
+
+namespace vita::geometry {
+
+/// Where the central stencil lacks a neighbour (outside the image, or a pixel of invalid depth).
+enum class border
+{
+    one_sided,  ///< default: the one-sided difference towards the neighbour that exists (valid labels up to the edge)
+    invalid,    ///< the pixel gets no normal and is reported invalid
+};
+
+/// At an occlusion edge: the two one-sided differences along an axis differ in length by more
+/// than `edge_ratio`. On a planar surface they are equal (a plane is affine in (u, v, d)); across
+/// a depth discontinuity one of them spans the jump, and the central difference then tilts the
+/// normal of the ground pixels next to an obstacle into a slope spike (> 1 before clamping).
+enum class occlusion
+{
+    keep,       ///< the paper's literal central differences: spikes along obstacle outlines
+    one_sided,  ///< default: the shorter one-sided difference, i.e. the side of the pixel's own surface
+    invalid,    ///< the pixel gets no normal and is reported invalid (excluded from supervision)
+};
+
+/// The finite-difference stencil policy.
+///
+/// @code
+/// vita::geometry::central_differences stencil{vita::geometry::border::one_sided, vita::geometry::occlusion::one_sided, 2.0};
+/// @endcode
+struct central_differences
+{
+    border at_border = border::one_sided;       ///< see `border`
+    occlusion at_edges = occlusion::one_sided;  ///< see `occlusion`
+    /// > 1; one-sided differences whose lengths differ by more than this factor mark an edge.
+    /// 2 separates planes (ratio 1 exactly, ≈ 1 under mild noise or curvature) from jumps.
+    double edge_ratio = 2.0;
+
+    /// The tangent along one axis at `p0`, given whether the previous/next neighbour exists and
+    /// callables that return their points; `std::nullopt` if the policy gives the pixel no tangent.
+    template <class Prev, class Next>
+    std::optional<vec3> tangent(const vec3& p0, bool has_prev, bool has_next, const Prev& prev, const Next& next) const
+    {
+        if (has_prev && has_next) {
+            const vec3 forward = next() - p0, backward = p0 - prev();
+            if (at_edges == occlusion::keep)
+                return forward + backward;
+            const double f2 = squared_norm(forward), b2 = squared_norm(backward), r2 = edge_ratio * edge_ratio;
+            if (f2 > r2 * b2)
+                return at_edges == occlusion::one_sided ? std::optional<vec3>(backward) : std::nullopt;
+            if (b2 > r2 * f2)
+                return at_edges == occlusion::one_sided ? std::optional<vec3>(forward) : std::nullopt;
+            return forward + backward;
+        }
+        if (at_border == border::invalid)
+            return std::nullopt;
+        if (has_next)
+            return next() - p0;
+        if (has_prev)
+            return p0 - prev();
+        return std::nullopt;
+    }
+};
+
+}  // namespace vita::geometry

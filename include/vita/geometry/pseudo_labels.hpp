@@ -1,0 +1,274 @@
+#pragma once
+/// @file
+/// Geometric pseudo-labels (paper Sec. III-D, "Geometric Pseudo-label Generation"): slope risk,
+/// elevation risk and a validity mask from a depth map and a traversable mask.
+///
+/// Steps, for an (H, W) depth map and an (H, W) traversable mask:
+///  1. inverse depth d = 1/z (or the input itself for `depth_kind::inverse_depth`); pixels with
+///     0, negative, NaN or infinite values are invalid and take part in nothing below;
+///  2. scale: \f$\tilde D\f$ = lower median of d over valid pixels; with `scale_rule::median`
+///     (default) d' = d / D̃, which fixes the unknown scale of relative maps so that h and β mean
+///     the same in every image, and makes the output invariant to rescaling the input;
+///  3. points \f$\mathbf x_{uv}\f$ by the `Projection` policy (`pseudo_3d` (u', v', d') by default);
+///  4. ground plane \f$(\mathbf n_{\text{gnd}}, b)\f$ by the `PlaneFit` policy over valid pixels
+///     that the mask marks traversable (value > 0.5), oriented so that the camera side is "above";
+///  5. per pixel: the normal by `central_differences`, then
+///     \f[ g^{\text{slope}} = \operatorname{clamp}\big((1 - |\mathbf n\cdot\mathbf n_{\text{gnd}}|)\,d/\tilde D,\,0,\,1\big),\qquad
+///         g^{\text{elev}} = 1 - e^{-\beta\,(\mathbf x\cdot\mathbf n_{\text{gnd}} - b)^+}. \f]
+///
+/// Outputs are 0 and `valid` is 0 wherever the depth is invalid or the stencil gives no normal.
+/// An invalid pixel never enters a neighbour's normal (the stencil goes one-sided around it), the
+/// median or the plane fit.
+///
+/// Errors: `vita::shape_error` for a depth map that is not (H, W) with H, W > 0 or a mask of another
+/// shape; `vita::argument_error` when no pixel has valid depth, when the traversable valid pixels
+/// do not determine a plane (fewer than 3, or collinear) and no `fallback` region is set, and for
+/// out-of-range parameters.
+///
+/// @code
+/// vita::geometry::pseudo_labeler<> labeler{vita::geometry::depth_kind::depth};
+/// auto labels = labeler(depth, traversable);   // labels.slope, labels.elevation, labels.valid: (H, W)
+/// @endcode
+/// Citation: the ViTA paper (this repository's shared/paper/ViTA.tex), Sec. III-D.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <vita/backend/backend.hpp>
+#include <vita/core/check.hpp>
+#include <vita/core/error.hpp>
+#include <vita/core/shape.hpp>
+#include <vita/geometry/backproject.hpp>
+#include <vita/geometry/depth_kind.hpp>
+#include <vita/geometry/elevation.hpp>
+#include <vita/geometry/image_view.hpp>
+#include <vita/geometry/median.hpp>
+#include <vita/geometry/normals.hpp>
+#include <vita/geometry/plane_fit.hpp>
+#include <vita/geometry/prior_region.hpp>
+#include <vita/geometry/slope.hpp>
+
+namespace vita::geometry {
+
+/// How the unknown scale of a relative depth map is fixed before points are built.
+enum class scale_rule
+{
+    median,  ///< default: d' = d / median(d) over valid pixels (scale-free h; rescaling the input changes nothing)
+    none,    ///< d as given: for metric depth with `pinhole`, h is then in metres and β is per metre
+};
+
+/// The named outputs of a pseudo-label computation; `Array` is an (H, W) value of the input's
+/// backend (or `image<T>` for the host-buffer overload).
+template <class Array>
+struct pseudo_labels_result
+{
+    Array slope;      ///< g_slope in [0, 1]; 0 where invalid
+    Array elevation;  ///< g_elev in [0, 1); 0 where invalid
+    Array valid;      ///< 1 where the labels are defined, else 0
+    ground_plane plane;            ///< the fitted, oriented ground plane, in the projection's frame
+    double median_inverse_depth;   ///< D̃: the lower median of the inverse depth before normalisation
+    std::int64_t valid_pixels;     ///< number of pixels with valid == 1
+    bool used_fallback;            ///< whether the plane came from the `fallback` region
+};
+
+/// Geometric pseudo-label generator: a template over the projection and plane-fit policies, with
+/// the remaining conventions as public members carrying their defaults.
+///
+/// Members (changing one after construction affects the next call only):
+/// - `input`: what the map holds; default `inverse_depth` (Depth Anything relative models).
+///   Metric or relative *depth* must be declared `depth_kind::depth`: fitted in depth space, flat
+///   ground is not a plane and gets false elevation risk.
+/// - `projection`: `pseudo_3d{coordinates::unit}` (paper, resolution-independent) or `pinhole{fx, fy, cx, cy}`.
+/// - `plane_fit`: `least_squares` (paper) or `irls` (robust to mislabelled pixels).
+/// - `scale`: `scale_rule::median` (default) or `none`.
+/// - `stencil`: border and occlusion-edge rules, default one-sided at both (no slope spikes
+///   along obstacle outlines, labels up to the image border).
+/// - `beta`: > 0, default 3 (paper).
+/// - `fallback`: default none, i.e. an empty or degenerate traversable mask throws; set a
+///   `prior_region` to fit the ground to the bottom-centre block instead (`used_fallback` says so).
+///
+/// @code
+/// vita::geometry::robust_pseudo_labeler labeler;   // pseudo_3d + irls
+/// auto labels = labeler(depth, traversable);
+/// @endcode
+template <class Projection = pseudo_3d, class PlaneFit = least_squares>
+struct pseudo_labeler
+{
+    depth_kind input = depth_kind::inverse_depth;
+    Projection projection{};
+    PlaneFit plane_fit{};
+    scale_rule scale = scale_rule::median;
+    central_differences stencil{};
+    double beta = 3.0;
+    std::optional<prior_region> fallback{};
+
+    /// Host-buffer core: `depth` (H, W) of float or double, `traversable` (H, W) of integers,
+    /// non-zero = traversable. Returns owning images of the depth's element type.
+    template <class Depth, class Mask>
+    pseudo_labels_result<image<std::remove_const_t<Depth>>> operator()(image_view<Depth> depth,
+                                                                        image_view<Mask> traversable) const
+    {
+        using T = std::remove_const_t<Depth>;
+        static_assert(std::is_floating_point_v<T>, "vita: pseudo-labels need a float or double depth map");
+        static_assert(std::is_integral_v<std::remove_const_t<Mask>>,
+                      "vita: the host-buffer traversable mask holds integers (non-zero = traversable)");
+        const shape_t shape{depth.rows, depth.cols};
+        check_rank(shape, "depth", {"H", "W"});
+        check_same_shape({traversable.rows, traversable.cols}, "traversable", shape, "depth");
+        check_greater(beta, 0.0, "beta");
+        check_greater(stencil.edge_ratio, 1.0, "edge_ratio");
+        if (fallback)
+            fallback->check();
+        const std::int64_t rows = depth.rows, cols = depth.cols, n = rows * cols;
+        const auto point = projection.bind(rows, cols);
+
+        // 1. inverse depth, 0 where invalid
+        std::vector<T> inv(static_cast<std::size_t>(n));
+        std::int64_t valid_depth = 0;
+        for (std::int64_t i = 0; i < n; ++i) {
+            const T d = static_cast<T>(to_inverse_depth(static_cast<double>(depth.data[i]), input));
+            inv[i] = d;
+            valid_depth += d > 0;
+        }
+        if (valid_depth == 0)
+            throw argument_error("argument 'depth' has no valid pixel: all " + std::to_string(n) +
+                                 " values are 0, negative, NaN or infinite (read as " + to_string(input) + ")");
+
+        // 2. scale
+        const double median = lower_median_of_positive(inv.data(), inv.size());
+        double depth_ratio_scale = 1.0 / median;
+        if (scale == scale_rule::median) {
+            const T k = static_cast<T>(1.0 / median);
+            for (auto& d : inv)
+                d *= k;
+            depth_ratio_scale = 1.0;
+        }
+
+        // 3–4. ground plane over the selected valid pixels
+        auto fit_where = [&](const auto& selected) {
+            return plane_fit([&](const auto& visit) {
+                for (std::int64_t r = 0; r < rows; ++r)
+                    for (std::int64_t c = 0; c < cols; ++c) {
+                        const std::int64_t i = r * cols + c;
+                        if (inv[i] > 0 && selected(r, c, i))
+                            visit(point(r, c, static_cast<double>(inv[i])));
+                    }
+            });
+        };
+        const auto on_mask = [&](std::int64_t, std::int64_t, std::int64_t i) { return traversable.data[i] != 0; };
+        std::optional<ground_plane> plane = fit_where(on_mask);
+        bool used_fallback = false;
+        if (!plane) {
+            std::int64_t support = 0;
+            for (std::int64_t i = 0; i < n; ++i)
+                support += inv[i] > 0 && traversable.data[i] != 0;
+            const std::string seen = "argument 'traversable' marks " + std::to_string(support) +
+                                     " pixels of valid depth, which do not determine a ground plane "
+                                     "(fewer than 3, or all on one line)";
+            if (!fallback)
+                throw argument_error(seen + "; mark more ground or set a fallback prior_region");
+            const prior_region region = *fallback;
+            plane = fit_where([&](std::int64_t r, std::int64_t c, std::int64_t) {
+                return region.contains(r, c, rows, cols);
+            });
+            if (!plane)
+                throw argument_error(seen + ", and neither does the fallback prior_region (too few valid pixels)");
+            used_fallback = true;
+        }
+        const ground_plane ground = projection.orient(*plane);
+
+        // 5. fused per-pixel pass: normal, slope risk, elevation risk, validity
+        pseudo_labels_result<image<T>> out{image<T>(rows, cols), image<T>(rows, cols), image<T>(rows, cols),
+                                           ground, median, 0, used_fallback};
+        T* slope = out.slope.values.data();
+        T* elevation = out.elevation.values.data();
+        T* valid = out.valid.values.data();
+        const T* d = inv.data();
+        std::int64_t labelled = 0;
+        for (std::int64_t r = 0; r < rows; ++r)
+            for (std::int64_t c = 0; c < cols; ++c) {
+                const std::int64_t i = r * cols + c;
+                if (!(d[i] > 0))
+                    continue;
+                const vec3 p0 = point(r, c, static_cast<double>(d[i]));
+                const auto tu = stencil.tangent(
+                    p0, c > 0 && d[i - 1] > 0, c + 1 < cols && d[i + 1] > 0,
+                    [&] { return point(r, c - 1, static_cast<double>(d[i - 1])); },
+                    [&] { return point(r, c + 1, static_cast<double>(d[i + 1])); });
+                if (!tu)
+                    continue;
+                const auto tv = stencil.tangent(
+                    p0, r > 0 && d[i - cols] > 0, r + 1 < rows && d[i + cols] > 0,
+                    [&] { return point(r - 1, c, static_cast<double>(d[i - cols])); },
+                    [&] { return point(r + 1, c, static_cast<double>(d[i + cols])); });
+                if (!tv)
+                    continue;
+                const vec3 normal = cross(*tu, *tv);
+                if (!(squared_norm(normal) > 0))
+                    continue;
+                slope[i] = static_cast<T>(
+                    slope_risk(normal, ground.normal, static_cast<double>(d[i]) * depth_ratio_scale));
+                elevation[i] = static_cast<T>(elevation_risk(ground.signed_distance(p0), beta));
+                valid[i] = T(1);
+                ++labelled;
+            }
+        out.valid_pixels = labelled;
+        return out;
+    }
+
+    /// Backend-generic entry: `depth` (H, W) and `traversable` (H, W) values of any backend
+    /// (the mask's element type is free; > 0.5 is traversable). Returns values of the depth's
+    /// backend and element type (torch: its dtype and device; a torch tensor, whose element type
+    /// is known only at run time, is computed in double). The computation runs on the host over
+    /// contiguous copies (`B::to_host`): one image is about a millisecond of fused loops, a
+    /// sequential stencil-and-reduction workload that gains nothing from a device round trip.
+    template <class Depth, class Mask, std::enable_if_t<has_backend_v<Depth> && has_backend_v<Mask>, int> = 0>
+    auto operator()(const Depth& depth, const Mask& traversable) const
+    {
+        using B = backend_for_t<Depth>;
+        using BM = backend_for_t<Mask>;
+        using T = std::conditional_t<std::is_floating_point_v<scalar_t<Depth>>, scalar_t<Depth>, double>;
+        const shape_t shape = B::shape(depth);
+        check_rank(shape, "depth", {"H", "W"});
+        check_same_shape(BM::shape(traversable), "traversable", shape, "depth");
+        const std::vector<T> host_depth = B::template to_host<T>(depth);
+        const std::vector<float> host_mask = BM::template to_host<float>(traversable);
+        std::vector<std::uint8_t> mask(host_mask.size());
+        for (std::size_t i = 0; i < mask.size(); ++i)
+            mask[i] = host_mask[i] > 0.5f;
+        const auto host = (*this)(image_view<const T>{host_depth.data(), shape[0], shape[1]},
+                                  image_view<const std::uint8_t>{mask.data(), shape[0], shape[1]});
+        using Array = decltype(B::from_host(host.slope.values, shape, depth));
+        return pseudo_labels_result<Array>{B::from_host(host.slope.values, shape, depth),
+                                           B::from_host(host.elevation.values, shape, depth),
+                                           B::from_host(host.valid.values, shape, depth),
+                                           host.plane,
+                                           host.median_inverse_depth,
+                                           host.valid_pixels,
+                                           host.used_fallback};
+    }
+};
+
+/// The paper's configuration with the conventions of this header: pseudo-3D points, least squares.
+using paper_pseudo_labeler = pseudo_labeler<pseudo_3d, least_squares>;
+/// Pseudo-3D points with the robust IRLS plane fit.
+using robust_pseudo_labeler = pseudo_labeler<pseudo_3d, irls>;
+/// Metric back-projection with intrinsics, least squares.
+using metric_pseudo_labeler = pseudo_labeler<pinhole, least_squares>;
+
+/// `labeler(depth, traversable)`: the free-function spelling.
+///
+/// @code
+/// auto labels = vita::geometry::pseudo_labels(depth, traversable, vita::geometry::paper_pseudo_labeler{vita::geometry::depth_kind::depth});
+/// @endcode
+template <class Depth, class Mask, class Labeler = paper_pseudo_labeler>
+auto pseudo_labels(const Depth& depth, const Mask& traversable, const Labeler& labeler = {})
+{
+    return labeler(depth, traversable);
+}
+
+}  // namespace vita::geometry

@@ -1,0 +1,447 @@
+// Pseudo-labels on analytic scenes (paper Sec. III-D): each expected value is a closed form of the
+// scene, for both depth kinds and both element types.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <vita/geometry/pseudo_labels.hpp>
+
+#include "scene.hpp"
+#include "support/random.hpp"
+
+using namespace vita::geometry;
+using vita::test::surface;
+
+namespace {
+
+constexpr double nan_v = std::numeric_limits<double>::quiet_NaN();
+
+/// Float inputs lose ~7 digits in the inverse depth; double keeps them.
+template <class T>
+constexpr double zero_tol = std::is_same_v<T, float> ? 2e-5 : 1e-9;
+
+vita::test::scene ground_scene()
+{
+    return {};
+}
+
+vita::test::scene box_scene(double height)
+{
+    vita::test::scene s;
+    s.boxes.push_back({-0.6, 0.6, 4.0, 5.0, height});
+    return s;
+}
+
+vita::test::scene ramp_scene(double angle)
+{
+    vita::test::scene s;
+    s.has_ramp = true;
+    s.slope = {6.0, angle};
+    return s;
+}
+
+/// Runs `labeler` on the rendered depth given as depth (inverse = false) or as 1/z (inverse = true),
+/// with `traversable` as the mask.
+template <class T, class Labeler>
+pseudo_labels_result<image<T>> run(Labeler labeler, const vita::test::rendering& scene, bool inverse,
+                                   const image<std::uint8_t>& traversable, double scale = 1.0)
+{
+    labeler.input = inverse ? depth_kind::inverse_depth : depth_kind::depth;
+    const image<T> input = vita::test::as_kind<T>(scene.depth, inverse, scale);
+    return labeler(input.view(), traversable.view());
+}
+
+template <class T, class Labeler = paper_pseudo_labeler>
+pseudo_labels_result<image<T>> run(const vita::test::rendering& scene, bool inverse, Labeler labeler = {})
+{
+    return run<T>(labeler, scene, inverse, scene.mask(surface::ground));
+}
+
+struct stats
+{
+    double max = 0, sum = 0;
+    std::int64_t count = 0;
+    double mean() const { return count ? sum / static_cast<double>(count) : 0; }
+};
+
+/// Max and mean of `values` over the pixels where `keep(r, c)` holds.
+template <class T, class Keep>
+stats over(const image<T>& values, Keep keep)
+{
+    stats s;
+    for (std::int64_t r = 0; r < values.rows; ++r)
+        for (std::int64_t c = 0; c < values.cols; ++c)
+            if (keep(r, c)) {
+                const double v = static_cast<double>(values(r, c));
+                s.max = std::max(s.max, v);
+                s.sum += v;
+                ++s.count;
+            }
+    return s;
+}
+
+/// The lower median of the rendered inverse depth over non-sky pixels, computed by sorting.
+double sorted_lower_median_inverse_depth(const vita::test::rendering& scene)
+{
+    std::vector<double> d;
+    for (double z : scene.depth.values)
+        if (std::isfinite(z) && z > 0)
+            d.push_back(1 / z);
+    std::sort(d.begin(), d.end());
+    return d[(d.size() - 1) / 2];
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("flat ground gets zero slope and elevation risk on every ground pixel", "[geometry][pseudo_labels]",
+                   float, double)
+{
+    const auto scene = vita::test::render(ground_scene());
+    for (const bool inverse : {false, true}) {
+        INFO((inverse ? "inverse depth" : "depth"));
+        const auto labels = run<TestType>(scene, inverse);
+        const auto ground = [&](auto r, auto c) { return scene.label(r, c) == surface::ground; };
+        CHECK(over(labels.slope, ground).max < zero_tol<TestType>);
+        CHECK(over(labels.elevation, ground).max < zero_tol<TestType>);
+        CHECK(over(labels.valid, ground).count == labels.valid_pixels);  // every ground pixel is labelled
+        CHECK(over(labels.valid, [&](auto r, auto c) { return !ground(r, c); }).max == 0);  // sky is invalid
+        CHECK(labels.plane.normal.z > 0);  // oriented towards the camera (+d)
+    }
+}
+
+TEMPLATE_TEST_CASE("a ramp gets the slope risk that the pseudo-3D convention predicts in closed form",
+                   "[geometry][pseudo_labels]", float, double)
+{
+    for (const double angle : {0.15, 0.3, 0.6}) {
+        const auto s = ramp_scene(angle);
+        const auto scene = vita::test::render(s);
+        const double m = sorted_lower_median_inverse_depth(scene);
+        const double step = 1.0 / static_cast<double>(std::max(s.cam.rows, s.cam.cols));
+        // d' = N·K⁻¹(u, v, 1)/(e m), so ∂d'/∂u' = N_x/(f e m step): n ∝ (−∂d'/∂u', −∂d'/∂v', 1).
+        const auto pseudo_normal = [&](const vita::test::camera_plane& p) {
+            const double k = 1.0 / (s.cam.f * p.offset * m * step);
+            const vec3 n{-p.normal.x * k, -p.normal.y * k, 1};
+            return (1 / norm(n)) * n;
+        };
+        const auto ground = vita::test::to_camera(s.cam, {0, 1, 0}, 0);
+        const auto ramp = vita::test::to_camera(s.cam, s.slope.normal(), s.slope.offset());
+        const double cosine = std::abs(dot(pseudo_normal(ground), pseudo_normal(ramp)));
+        for (const bool inverse : {false, true}) {
+            INFO("angle " << angle << (inverse ? ", inverse depth" : ", depth"));
+            const auto labels = run<TestType>(scene, inverse);
+            double worst = 0;
+            std::int64_t checked = 0;
+            for (std::int64_t r = 0; r < s.cam.rows; ++r)
+                for (std::int64_t c = 0; c < s.cam.cols; ++c)
+                    if (scene.interior(r, c, surface::ramp)) {
+                        const double d = ramp.inverse_depth(s.cam, r, c) / m;
+                        const double expected = std::clamp((1 - cosine) * d, 0.0, 1.0);
+                        worst = std::max(worst, std::abs(labels.slope(r, c) - expected));
+                        ++checked;
+                    }
+            CHECK(checked > 500);
+            CHECK(worst < (std::is_same_v<TestType, float> ? 1e-4 : 1e-9));
+            CHECK(over(labels.slope, [&](auto r, auto c) { return scene.interior(r, c, surface::ground); }).max <
+                  zero_tol<TestType>);
+        }
+    }
+}
+
+TEMPLATE_TEST_CASE("with intrinsics a ramp of angle θ gets slope risk (1 − cos θ)·D/D̃", "[geometry][pseudo_labels][pinhole]",
+                   float, double)
+{
+    const double angle = 0.4;
+    const auto s = ramp_scene(angle);
+    const auto scene = vita::test::render(s);
+    const double m = sorted_lower_median_inverse_depth(scene);
+    metric_pseudo_labeler labeler;
+    labeler.projection = {s.cam.f, s.cam.f, s.cam.cx, s.cam.cy};
+    for (const bool inverse : {false, true}) {
+        INFO((inverse ? "inverse depth" : "depth"));
+        const auto labels = run<TestType>(labeler, scene, inverse, scene.mask(surface::ground));
+        double worst = 0;
+        for (std::int64_t r = 0; r < s.cam.rows; ++r)
+            for (std::int64_t c = 0; c < s.cam.cols; ++c)
+                if (scene.interior(r, c, surface::ramp)) {
+                    const double expected = std::min(1.0, (1 - std::cos(angle)) / scene.depth(r, c) / m);
+                    worst = std::max(worst, std::abs(labels.slope(r, c) - expected));
+                }
+        CHECK(worst < (std::is_same_v<TestType, float> ? 1e-4 : 1e-9));
+    }
+}
+
+TEMPLATE_TEST_CASE("a box gets elevation risk on the box only, rising with its height", "[geometry][pseudo_labels]",
+                   float, double)
+{
+    for (const bool inverse : {false, true}) {
+        INFO((inverse ? "inverse depth" : "depth"));
+        double previous = 0;
+        for (const double height : {0.2, 0.5, 1.0}) {
+            INFO("box height " << height);
+            const auto scene = vita::test::render(box_scene(height));
+            const auto labels = run<TestType>(scene, inverse);
+            const auto on_box = over(labels.elevation, [&](auto r, auto c) { return scene.label(r, c) == surface::box; });
+            CHECK(over(labels.elevation, [&](auto r, auto c) { return scene.label(r, c) == surface::ground; }).max <
+                  zero_tol<TestType>);
+            CHECK(on_box.count > 100);
+            CHECK(on_box.mean() > previous + 0.02);
+            previous = on_box.mean();
+        }
+    }
+}
+
+TEMPLATE_TEST_CASE("with intrinsics and metric depth the elevation risk of a box top is 1 − exp(−β·height)",
+                   "[geometry][pseudo_labels][pinhole]", float, double)
+{
+    const double height = 0.5;
+    auto s = box_scene(height);
+    s.cam.height = 2.5;  // look down on the box top
+    const auto scene = vita::test::render(s);
+    metric_pseudo_labeler labeler;
+    labeler.projection = {s.cam.f, s.cam.f, s.cam.cx, s.cam.cy};
+    labeler.scale = scale_rule::none;
+    const auto labels = run<TestType>(labeler, scene, false, scene.mask(surface::ground));
+    const double expected = 1 - std::exp(-3.0 * height);
+    std::int64_t top = 0;
+    for (std::int64_t r = 0; r < s.cam.rows; ++r)
+        for (std::int64_t c = 0; c < s.cam.cols; ++c)
+            if (scene.label(r, c) == surface::box) {
+                // the top face: the back-projected point lies at world height `height`
+                const vec3 x = scene.depth(r, c) * s.cam.ray(r, c);
+                if (std::abs(s.cam.height + x.y - height) < 1e-9) {
+                    CHECK(labels.elevation(r, c) == Approx(expected).margin(zero_tol<TestType> * 10));
+                    ++top;
+                }
+            }
+    CHECK(top > 20);
+    CHECK(labels.plane.offset == Approx(-s.cam.height).epsilon(1e-6));  // the camera is 2.5 m above the plane
+}
+
+TEMPLATE_TEST_CASE("ground next to an obstacle gets no slope spike with one-sided differences at occlusion edges",
+                   "[geometry][pseudo_labels][normals]", float, double)
+{
+    const auto scene = vita::test::render(box_scene(0.8));
+    // Ground pixels with a box neighbour across a depth jump (not the crease where the box stands).
+    const auto next_to_box = [&](std::int64_t r, std::int64_t c) {
+        if (scene.label(r, c) != surface::ground)
+            return false;
+        const std::int64_t dr[] = {-1, 1, 0, 0}, dc[] = {0, 0, -1, 1};
+        for (int k = 0; k < 4; ++k) {
+            const std::int64_t rr = r + dr[k], cc = c + dc[k];
+            if (rr >= 0 && rr < scene.label.rows && cc >= 0 && cc < scene.label.cols &&
+                scene.label(rr, cc) == surface::box && scene.depth(rr, cc) < 0.9 * scene.depth(r, c))
+                return true;
+        }
+        return false;
+    };
+    const bool inverse = GENERATE(false, true);
+    INFO((inverse ? "inverse depth" : "depth"));
+    paper_pseudo_labeler labeler;
+    const auto one_sided = run<TestType>(scene, inverse, labeler);
+    CHECK(over(one_sided.slope, next_to_box).count > 20);
+    CHECK(over(one_sided.slope, next_to_box).max < zero_tol<TestType>);
+
+    labeler.stencil.at_edges = occlusion::keep;  // the paper's literal central differences
+    const auto central = run<TestType>(scene, inverse, labeler);
+    CHECK(over(central.slope, next_to_box).max > 0.5);
+
+    labeler.stencil.at_edges = occlusion::invalid;
+    const auto excluded = run<TestType>(scene, inverse, labeler);
+    CHECK(excluded.valid_pixels < one_sided.valid_pixels);
+    CHECK(over(excluded.slope, next_to_box).max < zero_tol<TestType>);
+}
+
+TEMPLATE_TEST_CASE("invalid depth is reported invalid and poisons no neighbour, median or plane",
+                   "[geometry][pseudo_labels][invalid]", float, double)
+{
+    auto scene = vita::test::render(ground_scene());
+    const std::int64_t cols = scene.depth.cols;
+    const double holes[] = {nan_v, 0.0, -1.0, std::numeric_limits<double>::infinity()};
+    std::vector<std::int64_t> hole_pixels;
+    for (std::int64_t k = 0; k < 40; ++k) {
+        const std::int64_t i = (60 + (k % 8) * 3) * cols + 10 + k * 2;  // scattered holes and runs
+        scene.depth.values[static_cast<std::size_t>(i)] = holes[k % 4];
+        scene.depth.values[static_cast<std::size_t>(i + 1)] = holes[(k + 1) % 4];
+        hole_pixels.push_back(i);
+        hole_pixels.push_back(i + 1);
+    }
+    // The label still says "ground": a hole must also be kept out of the plane fit.
+    for (const bool inverse : {false, true}) {
+        INFO((inverse ? "inverse depth" : "depth"));
+        const auto labels = run<TestType>(scene, inverse);
+        for (auto i : hole_pixels) {
+            CHECK(labels.valid.values[static_cast<std::size_t>(i)] == 0);
+            CHECK(labels.slope.values[static_cast<std::size_t>(i)] == 0);
+        }
+        const auto ground = [&](auto r, auto c) { return labels.valid(r, c) == 1; };
+        CHECK(over(labels.slope, ground).max < zero_tol<TestType>);
+        CHECK(over(labels.elevation, ground).max < zero_tol<TestType>);
+        CHECK(labels.median_inverse_depth == Approx(sorted_lower_median_inverse_depth(scene)).epsilon(1e-6));
+        for (double v : labels.slope.values)
+            CHECK(std::isfinite(v));
+    }
+}
+
+TEMPLATE_TEST_CASE("additive noise leaves flat ground near zero risk and the box clearly elevated",
+                   "[geometry][pseudo_labels][noise]", float, double)
+{
+    const auto clean = vita::test::render(box_scene(0.5));
+    for (const bool inverse : {false, true}) {
+        INFO((inverse ? "inverse depth" : "depth"));
+        auto noisy = clean;
+        auto rng = vita::test::rng(inverse ? 11 : 12);
+        std::normal_distribution<double> noise(0.0, 1e-3);  // 0.1% of the value, in the kind given
+        for (auto& z : noisy.depth.values)
+            z = inverse ? 1 / (1 / z * (1 + noise(rng))) : z * (1 + noise(rng));
+        const auto labels = run<TestType>(noisy, inverse);
+        const auto ground = over(labels.elevation, [&](auto r, auto c) { return clean.label(r, c) == surface::ground; });
+        const auto box = over(labels.elevation, [&](auto r, auto c) { return clean.label(r, c) == surface::box; });
+        CHECK(ground.mean() < 0.01);
+        CHECK(box.mean() > 0.1);
+        CHECK(over(labels.slope, [&](auto r, auto c) { return clean.label(r, c) == surface::ground; }).mean() < 0.05);
+    }
+}
+
+TEMPLATE_TEST_CASE("rescaling the input does not change the output", "[geometry][pseudo_labels][scale]", float, double)
+{
+    auto s = box_scene(0.5);
+    s.has_ramp = true;
+    const auto scene = vita::test::render(s);
+    const auto mask = scene.mask(surface::ground);
+    for (const bool inverse : {false, true}) {
+        INFO((inverse ? "inverse depth" : "depth"));
+        const auto reference = run<TestType>(paper_pseudo_labeler{}, scene, inverse, mask);
+        for (const double k : {0.01, 7.3, 1000.0}) {
+            INFO("scale " << k);
+            const auto scaled = run<TestType>(paper_pseudo_labeler{}, scene, inverse, mask, k);
+            double worst = 0;
+            for (std::size_t i = 0; i < scaled.slope.values.size(); ++i) {
+                worst = std::max<double>(worst, std::abs(scaled.slope.values[i] - reference.slope.values[i]));
+                worst = std::max<double>(worst, std::abs(scaled.elevation.values[i] - reference.elevation.values[i]));
+            }
+            CHECK(worst < (std::is_same_v<TestType, float> ? 1e-4 : 1e-9));
+            CHECK(scaled.valid.values == reference.valid.values);
+        }
+    }
+}
+
+TEST_CASE("slope risk is resolution-independent in unit coordinates and vanishes in pixel coordinates",
+          "[geometry][pseudo_labels][coordinates]")
+{
+    const auto low = ramp_scene(0.3);
+    auto high = low;
+    high.cam = low.cam.scaled(2);
+    const auto low_scene = vita::test::render(low), high_scene = vita::test::render(high);
+    const auto mean_ramp_slope = [](const vita::test::rendering& scene, coordinates uv) {
+        paper_pseudo_labeler labeler;
+        labeler.projection.uv = uv;
+        const auto labels = run<double>(scene, false, labeler);
+        return over(labels.slope, [&](auto r, auto c) { return scene.interior(r, c, surface::ramp); }).mean();
+    };
+    const double unit_low = mean_ramp_slope(low_scene, coordinates::unit);
+    const double unit_high = mean_ramp_slope(high_scene, coordinates::unit);
+    CHECK(unit_low > 0.02);
+    CHECK(unit_high == Approx(unit_low).epsilon(0.02));
+    const double pixel_low = mean_ramp_slope(low_scene, coordinates::pixel);
+    const double pixel_high = mean_ramp_slope(high_scene, coordinates::pixel);
+    CHECK(pixel_low < 0.01 * unit_low);
+    CHECK(pixel_low / pixel_high == Approx(4).epsilon(0.1));  // shrinks with resolution²
+}
+
+TEST_CASE("fitting the plane in depth space gives flat ground false elevation; inverse depth does not",
+          "[geometry][pseudo_labels][depth_kind]")
+{
+    const auto scene = vita::test::render(ground_scene());
+    const auto ground = [&](auto r, auto c) { return scene.label(r, c) == surface::ground; };
+    paper_pseudo_labeler labeler;
+    labeler.input = depth_kind::inverse_depth;  // z read as if it were D of (u, v, D): the depth-space fit
+    const auto depth_space = labeler(scene.depth.view(), scene.mask(surface::ground).view());
+    CHECK(over(depth_space.elevation, ground).max > 0.3);
+    CHECK(over(depth_space.elevation, ground).mean() > 0.02);
+    labeler.input = depth_kind::depth;  // converted to 1/z: flat ground is an exact plane
+    const auto inverse_space = labeler(scene.depth.view(), scene.mask(surface::ground).view());
+    CHECK(over(inverse_space.elevation, ground).max < 1e-9);
+}
+
+TEST_CASE("an affine change of the inverse depth keeps flat ground flat", "[geometry][pseudo_labels][depth_kind]")
+{
+    vita::test::scene s;
+    s.cam.pitch = 0.9;  // horizon above the image: no sky, so every pixel gets a + b/z with b > 0
+    const auto scene = vita::test::render(s);
+    image<double> affine(scene.depth.rows, scene.depth.cols);
+    for (std::size_t i = 0; i < affine.values.size(); ++i)
+        affine.values[i] = 2.0 / scene.depth.values[i] + 0.3;
+    const auto labels = paper_pseudo_labeler{}(affine.view(), scene.mask(surface::ground).view());
+    CHECK(labels.valid_pixels == static_cast<std::int64_t>(affine.values.size()));
+    CHECK(*std::max_element(labels.slope.values.begin(), labels.slope.values.end()) < 1e-9);
+    CHECK(*std::max_element(labels.elevation.values.begin(), labels.elevation.values.end()) < 1e-9);
+}
+
+TEST_CASE("the robust plane fit ignores obstacle pixels mislabelled as traversable", "[geometry][pseudo_labels][irls]")
+{
+    const auto scene = vita::test::render(box_scene(1.0));
+    auto mislabelled = scene.mask(surface::ground);
+    for (std::size_t i = 0; i < mislabelled.values.size(); ++i)
+        mislabelled.values[i] |= scene.label.values[i] == surface::box;
+    const auto truth = run<double>(paper_pseudo_labeler{}, scene, false, scene.mask(surface::ground));
+    const auto lsq = run<double>(paper_pseudo_labeler{}, scene, false, mislabelled);
+    const auto robust = run<double>(robust_pseudo_labeler{}, scene, false, mislabelled);
+    CHECK(norm(lsq.plane.normal - truth.plane.normal) > 1e-3);
+    CHECK(norm(robust.plane.normal - truth.plane.normal) < 1e-6);
+    CHECK(robust.plane.offset == Approx(truth.plane.offset).epsilon(1e-6));
+}
+
+TEST_CASE("an empty or degenerate traversable mask is an error unless a fallback region is set",
+          "[geometry][pseudo_labels][errors]")
+{
+    const auto scene = vita::test::render(ground_scene());
+    image<std::uint8_t> empty(scene.depth.rows, scene.depth.cols, 0);
+    paper_pseudo_labeler labeler{depth_kind::depth};
+    CHECK_THROWS_MATCHES(labeler(scene.depth.view(), empty.view()), vita::argument_error,
+                         Catch::Matchers::Message("vita: argument 'traversable' marks 0 pixels of valid depth, which do "
+                                                  "not determine a ground plane (fewer than 3, or all on one line); "
+                                                  "mark more ground or set a fallback prior_region"));
+    image<std::uint8_t> one_row(scene.depth.rows, scene.depth.cols, 0);
+    for (std::int64_t c = 0; c < one_row.cols; ++c)
+        one_row(80, c) = 1;  // one image row of flat ground: collinear points
+    CHECK_THROWS_AS(labeler(scene.depth.view(), one_row.view()), vita::argument_error);
+
+    labeler.fallback = prior_region{};
+    const auto labels = labeler(scene.depth.view(), empty.view());
+    CHECK(labels.used_fallback);
+    CHECK(*std::max_element(labels.elevation.values.begin(), labels.elevation.values.end()) < 1e-9);
+    CHECK_FALSE(labeler(scene.depth.view(), scene.mask(surface::ground).view()).used_fallback);
+
+    labeler.fallback = prior_region{0.0, 0.5};
+    CHECK_THROWS_WITH(labeler(scene.depth.view(), empty.view()),
+                      Catch::Matchers::Contains("argument 'prior_region.height' must lie in (0, 1]"));
+}
+
+TEST_CASE("bad depth, shapes and parameters are rejected with the argument named", "[geometry][pseudo_labels][errors]")
+{
+    image<double> invalid(4, 5, nan_v);
+    invalid(1, 1) = -2;
+    invalid(2, 2) = 0;
+    const image<std::uint8_t> mask(4, 5, 1);
+    CHECK_THROWS_MATCHES(paper_pseudo_labeler{}(invalid.view(), mask.view()), vita::argument_error,
+                         Catch::Matchers::Message("vita: argument 'depth' has no valid pixel: all 20 values are 0, "
+                                                  "negative, NaN or infinite (read as inverse_depth)"));
+    const image<double> depth(4, 5, 1.0);
+    const image<std::uint8_t> wrong(5, 4, 1);
+    CHECK_THROWS_MATCHES(paper_pseudo_labeler{}(depth.view(), wrong.view()), vita::shape_error,
+                         Catch::Matchers::Message("vita: argument 'traversable' has shape (5, 4) but expected (4, 5) "
+                                                  "(the shape of 'depth')"));
+    const image<double> none(0, 5);
+    CHECK_THROWS_AS(paper_pseudo_labeler{}(none.view(), image<std::uint8_t>(0, 5).view()), vita::shape_error);
+
+    paper_pseudo_labeler bad_beta;
+    bad_beta.beta = 0;
+    CHECK_THROWS_WITH(bad_beta(depth.view(), mask.view()), Catch::Matchers::Contains("argument 'beta'"));
+    metric_pseudo_labeler no_intrinsics;
+    CHECK_THROWS_WITH(no_intrinsics(depth.view(), mask.view()), Catch::Matchers::Contains("argument 'fx'"));
+}
