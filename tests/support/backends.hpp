@@ -13,6 +13,8 @@
 #endif
 #include <vita/core/shape.hpp>
 
+#include "backend/vector_backend.hpp"
+
 namespace vita::test {
 
 template <class T>
@@ -46,6 +48,19 @@ struct xtensor_maker
     }
 };
 
+/// The test suite's own backend (backend/vector_backend.hpp): proves that a fourth backend needs no algorithm change.
+template <class T>
+struct vector_maker
+{
+    using scalar = T;
+    static constexpr const char* name = "vector";
+    template <int N>
+    static vec_tensor<T> make(const std::vector<T>& v, const shape_t& s)
+    {
+        return {s, v};
+    }
+};
+
 #ifdef VITA_WITH_TORCH
 template <class T>
 struct torch_maker
@@ -60,7 +75,8 @@ struct torch_maker
 };
 #endif
 
-using all_makers = std::tuple<eigen_maker<float>, eigen_maker<double>, xtensor_maker<float>, xtensor_maker<double>
+using all_makers = std::tuple<eigen_maker<float>, eigen_maker<double>, xtensor_maker<float>, xtensor_maker<double>,
+                              vector_maker<float>, vector_maker<double>
 #ifdef VITA_WITH_TORCH
                               ,
                               torch_maker<float>, torch_maker<double>
