@@ -16,6 +16,7 @@ file(GLOB VITA_CORE_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/uncertainty/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/fusion/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/metrics/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/geometry/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/io/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/synth/test_*.cpp)
