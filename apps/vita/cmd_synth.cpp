@@ -1,0 +1,249 @@
+// `vita synth`: writes a dataset of the procedural off-road world (include/vita/synth/) with
+// per-split folders, a JSON manifest of every generator parameter, the class table and a
+// contact sheet. Scenes are generated in parallel; the output is the same for any thread count.
+#include <exception>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <vita/synth/dataset.hpp>
+#include <vita/version.hpp>
+
+#include "parallel.hpp"
+#include "progress.hpp"
+#include "registry.hpp"
+#include "synth_io.hpp"
+
+namespace {
+
+using nlohmann::json;
+namespace synth = vita::synth;
+
+struct synth_args
+{
+    std::string out;
+    synth::dataset_options dataset;
+    std::vector<std::string> biomes{"forest", "dry_grassland"};
+    std::vector<std::string> cross_domain{"snow", "park"};
+    std::vector<double> fractions{0.6, 0.1, 0.1, 0.2};
+    std::size_t sheet_scenes = 6;
+    unsigned threads = 0;
+};
+
+std::vector<synth::biome> parse_biomes(const std::vector<std::string>& names)
+{
+    std::vector<synth::biome> out;
+    for (const auto& n : names)
+        if (n != "none")
+            out.push_back(synth::parse_biome(n));
+    return out;
+}
+
+json to_json(synth::vec3 v) { return json::array({v.x, v.y, v.z}); }
+
+json to_json(const synth::rise& r)
+{
+    return r.side ? json{{"side", r.side}, {"foot_m", r.foot}, {"run_m", r.run}, {"height_m", r.height}} : json(nullptr);
+}
+
+json class_table_json()
+{
+    json classes = json::array(), positive = json::array();
+    for (const auto& c : synth::class_table()) {
+        classes.push_back({{"id", static_cast<int>(c.id)}, {"name", c.name}, {"category", c.category},
+                           {"traversable", c.traversable}, {"borderline", c.borderline},
+                           {"elevated_obstacle", c.elevated_obstacle}, {"colour", c.colour}});
+        if (c.traversable)
+            positive.push_back(static_cast<int>(c.id));
+    }
+    return {{"classes", classes}, {"traversable_ids", positive}};
+}
+
+json options_json(const synth_args& a)
+{
+    const auto& d = a.dataset;
+    const auto& t = d.scene.terrain;
+    const auto& c = d.scene.camera;
+    json annotators = json::array();
+    for (const auto& an : d.annotators)
+        annotators.push_back({{"name", an.name}, {"boundary_shift", an.boundary_shift},
+                              {"boundary_jitter", an.boundary_jitter}, {"include_borderline", an.include_borderline}});
+    return {
+        {"scenes", d.scenes}, {"size", d.size}, {"seed", d.seed}, {"biomes", a.biomes}, {"cross_domain", a.cross_domain},
+        {"split_fractions", {{"train", d.fractions[0]}, {"val", d.fractions[1]}, {"test", d.fractions[2]}, {"cross_domain", d.fractions[3]}}},
+        {"hfov_deg", d.scene.hfov_deg},
+        {"terrain", {{"width", t.width}, {"depth", t.depth}, {"cell", t.cell}, {"ground_amplitude", t.ground_amplitude},
+                     {"ground_wavelength", t.ground_wavelength}, {"max_tilt", t.max_tilt},
+                     {"trail_width", {t.trail_width_min, t.trail_width_max}}, {"trail_sink", t.trail_sink},
+                     {"hill_probability", t.hill_probability}, {"hill_height", {t.hill_height_min, t.hill_height_max}},
+                     {"hill_gradient", {t.hill_gradient_min, t.hill_gradient_max}}, {"bank_probability", t.bank_probability},
+                     {"bank_height", {t.bank_height_min, t.bank_height_max}}, {"pond_probability", t.pond_probability}}},
+        {"objects", {{"density", d.scene.objects.density}, {"range", d.scene.objects.range},
+                     {"trail_rock_probability", d.scene.objects.trail_rock_probability}}},
+        {"camera", {{"mount_height", c.mount_height}, {"height_jitter", c.height_jitter}, {"pitch_deg", c.pitch_deg},
+                    {"pitch_jitter_deg", c.pitch_jitter_deg}, {"roll_jitter_deg", c.roll_jitter_deg},
+                    {"yaw_jitter_deg", c.yaw_jitter_deg}, {"lateral_jitter", c.lateral_jitter}}},
+        {"appearance", {{"fog_probability", d.scene.appearance.fog_probability},
+                        {"low_light_probability", d.scene.appearance.low_light_probability},
+                        {"sun_elevation_deg", {d.scene.appearance.sun_elevation_min_deg, d.scene.appearance.sun_elevation_max_deg}}}},
+        {"render", {{"max_distance", d.render.max_distance}, {"step_pixels", d.render.step_pixels},
+                    {"refine_iterations", d.render.refine_iterations}, {"shadows", d.render.shadows}}},
+        {"teacher", {{"scale", {d.teacher.scale_min, d.teacher.scale_max}}, {"shift", {d.teacher.shift_min, d.teacher.shift_max}},
+                     {"blur_sigma", d.teacher.blur_sigma}, {"noise", d.teacher.noise}, {"missing_fraction", d.teacher.missing_fraction}}},
+        {"annotators", annotators},
+        {"evaluation", {{"max_slope_deg", d.evaluation.max_slope_deg}, {"max_elevation_m", d.evaluation.max_elevation}}},
+    };
+}
+
+json record_json(const synth::scene_record& r, const std::vector<synth::annotator>& annotators)
+{
+    const auto& k = r.camera.k;
+    return {
+        {"id", r.ticket.id()}, {"split", r.ticket.split}, {"biome", synth::name_of(r.ticket.biome)}, {"seed", r.ticket.seed},
+        {"camera", {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}, {"width", k.width}, {"height", k.height},
+                    {"position", to_json(r.camera.position)}, {"pitch_deg", r.camera.pitch_deg}, {"roll_deg", r.camera.roll_deg},
+                    {"yaw_deg", r.camera.yaw_deg}, {"right", to_json(r.camera.right)}, {"down", to_json(r.camera.down)},
+                    {"forward", to_json(r.camera.forward)}}},
+        {"appearance", {{"sun_elevation_deg", r.look.sun_elevation_deg}, {"sun_azimuth_deg", r.look.sun_azimuth_deg},
+                        {"fog", r.look.fog}, {"fog_distance_m", r.look.fog_distance}, {"low_light", r.look.low_light},
+                        {"exposure", r.look.exposure}, {"sensor_noise", r.look.sensor_noise}}},
+        {"terrain", {{"trail_half_width_m", r.trail_half_width}, {"hillside", to_json(r.hillside)}, {"bank", to_json(r.bank)},
+                     {"pond", r.pond.radius > 0 ? json{{"centre", {r.pond.x, r.pond.y}}, {"radius_m", r.pond.radius}, {"level_m", r.pond.level}}
+                                                : json(nullptr)}}},
+        {"primitives", r.objects},
+        {"teacher", {{"scale", r.teacher_scale}, {"shift", r.teacher_shift}}},
+        {"picked_annotator", annotators[r.picked_annotator].name},
+    };
+}
+
+void write_json(const std::string& path, const json& j)
+{
+    std::ofstream out(path);
+    out << j.dump(2) << "\n";
+    if (!out)
+        throw vita::io_error("cannot write '" + path + "'");
+}
+
+void run_synth(synth_args& a)
+{
+    auto& d = a.dataset;
+    d.biomes = parse_biomes(a.biomes);
+    d.cross_domain = parse_biomes(a.cross_domain);
+    vita::check_arg(a.fractions.size() == 3 || a.fractions.size() == 4, "split-fractions",
+                    "has " + std::to_string(a.fractions.size()) + " values but expected train,val,test[,cross-domain]");
+    d.fractions = {a.fractions[0], a.fractions[1], a.fractions[2], a.fractions.size() == 4 ? a.fractions[3] : 0.0};
+    const auto plan = synth::plan_splits(d);  // validates the options
+    synth::scene_options probe = d.scene;
+    probe.width = probe.height = d.size;
+    (void)synth::generate_scene(0, probe);  // validates the scene options before any worker starts
+
+    std::vector<synth::scene_ticket> tickets;
+    std::set<std::size_t> on_sheet;
+    for (const auto& p : plan) {
+        vita::synth::make_split_folders(a.out + "/" + p.name, d.annotators);
+        on_sheet.insert(p.scenes.front().index);
+        tickets.insert(tickets.end(), p.scenes.begin(), p.scenes.end());
+    }
+    for (std::size_t i = 0; on_sheet.size() < std::min(a.sheet_scenes, tickets.size()); ++i)
+        on_sheet.insert(tickets[i].index);
+    while (on_sheet.size() > a.sheet_scenes)
+        on_sheet.erase(std::prev(on_sheet.end()));
+
+    std::vector<synth::scene_record> records(tickets.size());
+    std::map<std::size_t, synth::sample> sheet;
+    std::mutex sheet_mutex;
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    vita::app::progress_bar bar("synth", tickets.size());
+    const vita::app::png_writer writer;
+    vita::app::parallel_for(tickets.size(), a.threads, [&](std::size_t i) {
+        try {
+            synth::sample s = synth::make_sample(d, tickets[i]);
+            synth::write_sample(s, a.out + "/" + tickets[i].split, d.annotators, writer);
+            records[i] = s.record;
+            if (on_sheet.count(tickets[i].index)) {
+                std::lock_guard<std::mutex> lock(sheet_mutex);
+                sheet.emplace(tickets[i].index, std::move(s));
+            }
+        } catch (...) {
+            std::lock_guard<std::mutex> lock(failure_mutex);
+            if (!failure)
+                failure = std::current_exception();
+        }
+        bar.advance();
+    });
+    if (failure)
+        std::rethrow_exception(failure);
+
+    std::vector<const synth::sample*> rows;
+    for (const auto& [index, s] : sheet)
+        rows.push_back(&s);
+    if (!rows.empty())
+        vita::app::png_writer::write(a.out + "/contact_sheet.png", vita::app::contact_sheet(rows, d.annotators));
+
+    json splits = json::object();
+    for (const auto& p : plan) {
+        std::set<std::string> biomes;
+        for (const auto& t : p.scenes)
+            biomes.insert(std::string(synth::name_of(t.biome)));
+        splits[p.name] = {{"scenes", p.scenes.size()}, {"biomes", biomes}};
+    }
+    json scenes = json::array();
+    for (const auto& r : records)
+        scenes.push_back(record_json(r, d.annotators));
+    write_json(a.out + "/classes.json", class_table_json());
+    json layout = json::object();
+    for (const auto& sub : synth::split_subfolders(d.annotators))
+        layout[sub] = sub.rfind("truth/", 0) == 0 && sub != "truth/shadow" ? "npy" : (sub == "depth" ? "npy" : "png");
+    write_json(a.out + "/manifest.json",
+               {{"generator", "vita synth"}, {"version", vita::version_string}, {"options", options_json(a)},
+                {"splits", splits}, {"layout", layout}, {"binary_label_values", {{"negative", 0}, {"positive", 255}}},
+                {"class_table", "classes.json"}, {"classes", class_table_json()["classes"]}, {"scenes", scenes}});
+    std::printf("vita synth: %zu scenes of %dx%d in %zu splits written to %s (%.1f s, %.1f scenes/s)\n", tickets.size(),
+                d.size, d.size, plan.size(), a.out.c_str(), bar.elapsed_seconds(), tickets.size() / bar.elapsed_seconds());
+}
+
+void add_synth(CLI::App& parent)
+{
+    auto args = std::make_shared<synth_args>();
+    auto* cmd = parent.add_subcommand("synth", "Write a dataset of the procedural off-road world (images, labels, "
+                                               "annotators, evaluation labels, teacher depth, geometry truth)");
+    cmd->option_defaults()->always_capture_default();
+    auto& d = args->dataset;
+    cmd->add_option("--out", args->out, "Output folder (created)")->required();
+    cmd->add_option("--scenes", d.scenes, "Total number of scenes over all splits");
+    cmd->add_option("--size", d.size, "Square image size in pixels");
+    cmd->add_option("--seed", d.seed, "Dataset seed: scene k uses hash(seed, k); same seed, same bytes");
+    cmd->add_option("--biome", args->biomes, "In-domain biomes for train/val/test (forest, dry_grassland, snow, park)")
+        ->delimiter(',');
+    cmd->add_option("--cross-domain", args->cross_domain, "Held-out biomes, one test-<biome> split each ('none' for no split)")
+        ->delimiter(',');
+    cmd->add_option("--split-fractions", args->fractions,
+                    "Shares of train,val,test[,cross-domain]; each >= 0, summing to 1")
+        ->delimiter(',');
+    cmd->add_option("--hfov", d.scene.hfov_deg, "Horizontal field of view of the camera (degrees)");
+    cmd->add_option("--fog-probability", d.scene.appearance.fog_probability, "Chance of fog per scene");
+    cmd->add_option("--low-light-probability", d.scene.appearance.low_light_probability,
+                    "Chance of dusk light with sensor noise per scene");
+    cmd->add_option("--object-density", d.scene.objects.density, "Multiplier of the biome's number of trees, bushes and rocks");
+    cmd->add_option("--teacher-blur", d.teacher.blur_sigma, "Blur of the simulated depth teacher (pixels)");
+    cmd->add_option("--teacher-noise", d.teacher.noise, "Noise of the teacher, relative to its range");
+    cmd->add_option("--teacher-missing", d.teacher.missing_fraction, "Fraction of teacher pixels left missing (NaN)");
+    cmd->add_option("--max-slope", d.evaluation.max_slope_deg, "Evaluation label: steepest traversable slope (degrees)");
+    cmd->add_option("--max-elevation", d.evaluation.max_elevation,
+                    "Evaluation label: highest traversable height above the local ground (m)");
+    cmd->add_option("--contact-sheet", args->sheet_scenes, "Scenes on the contact sheet (the first of each split first)");
+    cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)");
+    cmd->callback([args] { run_synth(*args); });
+}
+
+const vita::app::registrar reg{"synth", &add_synth};
+
+}  // namespace
