@@ -87,6 +87,13 @@ private:
 
 namespace detail {
 
+/// floor(x) for |x| < 2^62, without a library call (exact: truncation, then one correction).
+inline double floor_fast(double x)
+{
+    const double t = static_cast<double>(static_cast<std::int64_t>(x));
+    return t > x ? t - 1.0 : t;
+}
+
 constexpr double quintic(double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); }
 
 /// Unit gradients at 22.5° steps (exact constants, no trigonometry at run time).
@@ -121,7 +128,7 @@ inline double corner(std::uint64_t seed, std::int64_t i, std::int64_t j, double 
 /// Wavelength 1 (one lattice cell per unit of x and y).
 inline double value_noise(std::uint64_t seed, double x, double y)
 {
-    const double fx = std::floor(x), fy = std::floor(y);
+    const double fx = detail::floor_fast(x), fy = detail::floor_fast(y);
     const auto i = static_cast<std::int64_t>(fx), j = static_cast<std::int64_t>(fy);
     const double u = detail::quintic(x - fx), v = detail::quintic(y - fy);
     auto at = [&](std::int64_t a, std::int64_t b) { return 2.0 * to_unit(lattice_hash(seed, a, b)) - 1.0; };
@@ -132,7 +139,7 @@ inline double value_noise(std::uint64_t seed, double x, double y)
 /// Gradient (Perlin) noise in [-1, 1] (the 2-D maximum √2/2 rescaled to 1); zero on the lattice.
 inline double gradient_noise(std::uint64_t seed, double x, double y)
 {
-    const double fx = std::floor(x), fy = std::floor(y);
+    const double fx = detail::floor_fast(x), fy = detail::floor_fast(y);
     const auto i = static_cast<std::int64_t>(fx), j = static_cast<std::int64_t>(fy);
     const double rx = x - fx, ry = y - fy;
     const double u = detail::quintic(rx), v = detail::quintic(ry);

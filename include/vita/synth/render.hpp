@@ -45,7 +45,7 @@ struct render_options
 {
     double max_distance = 160.0;  ///< rays end after this range (m) and see the sky; > 0
     double step_pixels = 2.0;     ///< smallest march step, in pixel footprints at the current range; > 0
-    int refine_iterations = 5;    ///< bisection steps per terrain hit (then one secant step); >= 1
+    int refine_iterations = 4;    ///< bisection steps per terrain hit (then one secant step); >= 1
     bool shadows = true;          ///< cast shadows (attached shadows are always kept)
 };
 
@@ -78,41 +78,38 @@ inline double march_terrain(const terrain& land, vec3 o, vec3 d, double t0, doub
                             int refine)
 {
     const double bs = land.block_size(), bx0 = land.block_origin_x(), by0 = land.block_origin_y();
+    const double ss = bs * terrain::super_blocks, inv_bs = 1.0 / bs;
     const double horizontal = std::sqrt(d.x * d.x + d.y * d.y);
-    double t = t0, t_above = t0;
+    const double inv_dx = d.x != 0.0 ? 1.0 / d.x : 0.0, inv_dy = d.y != 0.0 ? 1.0 / d.y : 0.0;
     // Ray parameter at which the ray leaves the axis-aligned square of side `size` with index (i, j).
-    auto exit_of = [&](double size, int i, int j) {
+    auto exit_of = [&](double size, int i, int j, double t) {
         double te = t1;
-        if (d.x > 0.0)
-            te = std::min(te, (bx0 + (i + 1) * size - o.x) / d.x);
-        else if (d.x < 0.0)
-            te = std::min(te, (bx0 + i * size - o.x) / d.x);
-        if (d.y > 0.0)
-            te = std::min(te, (by0 + (j + 1) * size - o.y) / d.y);
-        else if (d.y < 0.0)
-            te = std::min(te, (by0 + j * size - o.y) / d.y);
+        if (d.x != 0.0)
+            te = std::min(te, (bx0 + (i + (d.x > 0.0)) * size - o.x) * inv_dx);
+        if (d.y != 0.0)
+            te = std::min(te, (by0 + (j + (d.y > 0.0)) * size - o.y) * inv_dy);
         return std::max(te, t);
     };
-    const double ss = bs * terrain::super_blocks;
+    double t = t0, t_above = t0;
     while (t < t1) {
         const vec3 p = o + d * t;
-        const int si = static_cast<int>(std::floor((p.x - bx0) / ss));
-        const int sj = static_cast<int>(std::floor((p.y - by0) / ss));
+        const double ux = (p.x - bx0) * inv_bs, uy = (p.y - by0) * inv_bs;
+        const int si = static_cast<int>(floor_fast(ux * (1.0 / terrain::super_blocks)));
+        const int sj = static_cast<int>(floor_fast(uy * (1.0 / terrain::super_blocks)));
         const double super_top = land.super_block_max(si, sj);
         if (super_top == -HUGE_VAL)
             return HUGE_VAL;  // left the terrain
-        const double t_super = exit_of(ss, si, sj);
+        const double t_super = exit_of(ss, si, sj, t);
         if (std::min(p.z, o.z + d.z * t_super) > super_top) {
             t_above = t_super;
             t = t_super + 1e-7;
             continue;
         }
-        const int bi = static_cast<int>(std::floor((p.x - bx0) / bs));
-        const int bj = static_cast<int>(std::floor((p.y - by0) / bs));
+        const int bi = static_cast<int>(floor_fast(ux)), bj = static_cast<int>(floor_fast(uy));
         const double top = land.block_max(bi, bj);
         if (top == -HUGE_VAL)
             return HUGE_VAL;
-        const double t_exit = exit_of(bs, bi, bj);
+        const double t_exit = exit_of(bs, bi, bj, t);
         const double closing = land.block_gradient(bi, bj) * horizontal - d.z;  // max rate at which the gap shrinks
         if (std::min(p.z, o.z + d.z * t_exit) > top || closing <= 0.0) {
             t_above = t_exit;
@@ -155,20 +152,16 @@ inline double march_terrain(const terrain& land, vec3 o, vec3 d, double t0, doub
 class horizon_map
 {
 public:
-    horizon_map(const terrain& land, vec3 sun) : land_(land)
+    horizon_map(const terrain& land, vec3 sun)
+        : x0_(land.block_origin_x()), y0_(land.block_origin_y()), cell_(land.options().cell), nx_(land.nodes_x()),
+          ny_(land.nodes_y()), h_(land.surface_at_nodes()), s_(h_.size())
     {
-        const double c = land.options().cell;
-        x0_ = land.block_origin_x();
-        y0_ = land.block_origin_y();
-        cell_ = c;
-        nx_ = static_cast<int>(std::ceil((land.x_max() - x0_) / c)) + 2;
-        ny_ = static_cast<int>(std::ceil((land.y_max() - y0_) / c)) + 2;
-        s_.assign(static_cast<std::size_t>(nx_) * ny_, 0.0f);
+        const double c = cell_;
         const double horizontal = std::sqrt(sun.x * sun.x + sun.y * sun.y);
         if (horizontal < 1e-9) {  // the sun at the zenith: nothing casts a shadow
             for (int j = 0; j < ny_; ++j)
                 for (int i = 0; i < nx_; ++i)
-                    at(i, j) = static_cast<float>(node_height(i, j));
+                    at(i, j) = h_[static_cast<std::size_t>(j) * nx_ + i];
             return;
         }
         const double ux = sun.x / horizontal, uy = sun.y / horizontal, tan_el = sun.z / horizontal;
@@ -179,11 +172,11 @@ public:
         const int dir = u_major > 0 ? 1 : -1;
         const double frac = u_minor / std::abs(u_major);
         const double drop = c / std::abs(u_major) * tan_el;
-        auto cell_at = [&](int major, int minor) -> float& { return x_major ? at(major, minor) : at(minor, major); };
+        auto cell_at = [&](int major, int minor) -> double& { return x_major ? at(major, minor) : at(minor, major); };
         const int first = dir > 0 ? n_major - 1 : 0;
         for (int m = first; m >= 0 && m < n_major; m -= dir) {
             for (int k = 0; k < n_minor; ++k) {
-                const double h = x_major ? node_height(m, k) : node_height(k, m);
+                const double h = x_major ? h_[static_cast<std::size_t>(k) * nx_ + m] : h_[static_cast<std::size_t>(m) * nx_ + k];
                 double s = h;
                 if (m != first) {
                     const double kk = std::clamp(k + frac, 0.0, n_minor - 1.0);
@@ -192,7 +185,7 @@ public:
                     const double up = (1.0 - w) * cell_at(m + dir, k0) + w * cell_at(m + dir, k0 + 1);
                     s = std::max(h, up - drop);
                 }
-                cell_at(m, k) = static_cast<float>(s);
+                cell_at(m, k) = s;
             }
         }
     }
@@ -208,14 +201,13 @@ public:
     }
 
 private:
-    double node_height(int i, int j) const { return land_.height(x0_ + i * cell_, y0_ + j * cell_); }
-    float& at(int i, int j) { return s_[static_cast<std::size_t>(j) * nx_ + i]; }
-    float at(int i, int j) const { return s_[static_cast<std::size_t>(j) * nx_ + i]; }
+    double& at(int i, int j) { return s_[static_cast<std::size_t>(j) * nx_ + i]; }
+    double at(int i, int j) const { return s_[static_cast<std::size_t>(j) * nx_ + i]; }
 
-    const terrain& land_;
-    double x0_ = 0, y0_ = 0, cell_ = 1;
-    int nx_ = 0, ny_ = 0;
-    std::vector<float> s_;
+    double x0_, y0_, cell_;
+    int nx_, ny_;
+    std::vector<double> h_;  ///< the surface at the nodes
+    std::vector<double> s_;  ///< the horizon height at the nodes
 };
 
 /// Primitives binned by their bounding disks in the plane perpendicular to the sun, so that a
@@ -469,7 +461,7 @@ inline frame render(const scene& s, const render_options& o = {})
                     random_stream grain{hash(s.texture_seed, idx, static_cast<std::uint64_t>(ch))};
                     value += look.sensor_noise * grain.normal();
                 }
-                f.rgb[3 * idx + ch] = static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0, 1.0) * 255.0));
+                f.rgb[3 * idx + ch] = static_cast<std::uint8_t>(std::clamp(value, 0.0, 1.0) * 255.0 + 0.5);
             }
         }
     return f;

@@ -161,6 +161,21 @@ public:
     double node(int i, int j) const { return nodes_[static_cast<std::size_t>(j) * nx_ + i]; }
     double x0() const { return x0_; }
     double y0() const { return y0_; }
+    int nx() const { return nx_; }
+    int ny() const { return ny_; }
+
+    /// The surface at every node: the separable (1, 4, 1)/6 filter of the nodes (borders clamped).
+    std::vector<double> values_at_nodes() const
+    {
+        std::vector<double> rows(nodes_.size()), out(nodes_.size());
+        for (int j = 0; j < ny_; ++j)
+            for (int i = 0; i < nx_; ++i)
+                rows[idx(i, j)] = (node(std::max(i - 1, 0), j) + 4.0 * node(i, j) + node(std::min(i + 1, nx_ - 1), j)) / 6.0;
+        for (int j = 0; j < ny_; ++j)
+            for (int i = 0; i < nx_; ++i)
+                out[idx(i, j)] = (rows[idx(i, std::max(j - 1, 0))] + 4.0 * rows[idx(i, j)] + rows[idx(i, std::min(j + 1, ny_ - 1))]) / 6.0;
+        return out;
+    }
 
     surface_sample sample(double x, double y) const
     {
@@ -190,6 +205,8 @@ public:
     }
 
 private:
+    std::size_t idx(int i, int j) const { return static_cast<std::size_t>(j) * nx_ + i; }
+
     /// First node index of the 4-node support of `x` and its basis weights (and their derivatives).
     int locate(double x, double origin, int n, double w[4], double* dw = nullptr) const
     {
@@ -320,7 +337,12 @@ public:
     double block_gradient(int bi, int bj) const { return block_gradient_[static_cast<std::size_t>(bj) * blocks_x_ + bi]; }
     /// World size of a block (m).
     double block_size() const { return block_cells * options_.cell; }
-    /// World coordinates of the corner of block (0, 0).
+    /// The surface's height at every node (row-major, `nodes_x()` × `nodes_y()`), spaced `options().cell`
+    /// from (`block_origin_x()`, `block_origin_y()`).
+    std::vector<double> surface_at_nodes() const { return height_.values_at_nodes(); }
+    int nodes_x() const { return height_.nx(); }
+    int nodes_y() const { return height_.ny(); }
+    /// World coordinates of the corner of block (0, 0) (which is node (0, 0)).
     double block_origin_x() const { return height_.x0(); }
     double block_origin_y() const { return height_.y0(); }
 
@@ -355,7 +377,7 @@ private:
         const double x0 = x_min() - 2.0 * c, y0 = y_min() - 2.0 * c;
         height_ = detail::bspline_grid(nx, ny, x0, y0, c);
         ground_ = detail::bspline_grid(nx, ny, x0, y0, c);
-        const fbm_options ground_octaves{4};
+        const fbm_options ground_octaves{3};
         const double lambda = options_.ground_wavelength;
         auto base = [&](double x, double y) {
             return options_.ground_amplitude * fbm(ground_seed_, x / lambda, y / lambda, ground_octaves) + tilt_x_ * x +
