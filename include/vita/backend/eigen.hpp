@@ -343,7 +343,15 @@ struct eigen
         if (index < 0 || index >= s[a])
             throw shape_error("select: index " + std::to_string(index) + " is out of range for axis " +
                               std::to_string(a) + " of shape " + to_string(s));
-        return tensor<scalar_type<X>, N - 1>(x.chip(index, a));
+        const detail::axis_split sp(s, a);
+        std::array<Eigen::Index, N - 1> dims{};
+        for (int i = 0, j = 0; i < N; ++i)
+            if (i != a)
+                dims[j++] = s[i];
+        tensor<scalar_type<X>, N - 1> out(dims);
+        for (std::int64_t o = 0; o < sp.outer; ++o)
+            std::copy_n(x.data() + (o * sp.n + index) * sp.inner, sp.inner, out.data() + o * sp.inner);
+        return out;
     }
 
     /// 1 at the first minimum along `axis`, 0 elsewhere (the winner of winner-takes-all).

@@ -54,7 +54,7 @@ struct torch
     static std::vector<T> to_host(const tensor_type& x)
     {
         const auto c = x.detach().to(::torch::kCPU, dtype_of<T>()).contiguous();
-        return std::vector<T>(c.data_ptr<T>(), c.data_ptr<T>() + c.numel());
+        return std::vector<T>(c.template data_ptr<T>(), c.template data_ptr<T>() + c.numel());
     }
 
     /// A tensor of `shape` holding `values`, with the dtype and device of `like`.

@@ -23,7 +23,7 @@ void check_losses(const X& per_hypothesis, int min_k = 1)
     using B = backend_for_t<X>;
     const auto s = B::shape(per_hypothesis);
     check_rank(s, "per_hypothesis", {"B", "K"});
-    if (s[1] < min_k)
+    if (s.size() != 2 || s.back() < min_k)
         throw shape_error("argument 'per_hypothesis' has shape " + to_string(s) + " but expected K >= " +
                           std::to_string(min_k) + " hypotheses");
     check_arg(B::all_finite(per_hypothesis), "per_hypothesis", "contains NaN or Inf; expected finite losses");
