@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -72,9 +73,11 @@ inline const char* depth_name(int depth)
 template <class T>
 raster<T> read_image(const std::string& path)
 {
+    if (!std::filesystem::is_regular_file(path))
+        throw io_error("cannot open image '" + path + "': no such file");
     const ::cv::Mat m = ::cv::imread(path, ::cv::IMREAD_UNCHANGED);
     if (m.empty())
-        throw io_error("cannot read image '" + path + "' (missing, or not an image format OpenCV decodes)");
+        throw io_error("cannot read image '" + path + "' (not an image format OpenCV decodes, or corrupt)");
     if (m.depth() != detail::cv_depth<T>())
         throw io_error("image '" + path + "' holds " + detail::depth_name(m.depth()) + " values; expected " +
                        detail::depth_name(detail::cv_depth<T>()));

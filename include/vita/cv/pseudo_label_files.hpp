@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -124,9 +125,11 @@ inline geometry::image<std::uint8_t> read_traversable(const std::string& path,
         ids.cols = a.shape[1];
         ids.values = std::move(a.values);
     } else {
+        if (!std::filesystem::is_regular_file(path))
+            throw io_error("cannot open label mask '" + path + "': no such file");
         const ::cv::Mat m = ::cv::imread(path, ::cv::IMREAD_UNCHANGED);
         if (m.empty())
-            throw io_error("cannot read label mask '" + path + "'");
+            throw io_error("cannot read label mask '" + path + "' (not an image format OpenCV decodes, or corrupt)");
         if (m.channels() != 1 || (m.depth() != CV_8U && m.depth() != CV_16U))
             throw io_error("label mask '" + path + "' must be a 1-channel 8- or 16-bit image");
         ::cv::Mat wide;

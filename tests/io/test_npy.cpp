@@ -1,0 +1,112 @@
+// .npy round trips for every supported element type, and corrupt files rejected with the reason.
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <vita/io/npy.hpp>
+
+namespace {
+
+std::string temp_path(const std::string& name)
+{
+    return (std::filesystem::temp_directory_path() / ("vita_test_npy_" + name)).string();
+}
+
+void write_bytes(const std::string& path, const std::string& bytes)
+{
+    std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+/// A version-1.0 header for `dict` (padded to 64 bytes) followed by `payload`.
+std::string npy_bytes(const std::string& dict, const std::string& payload, char major = 1)
+{
+    std::string header = dict;
+    const std::size_t total = 10 + header.size() + 1;
+    header.append((64 - total % 64) % 64, ' ');
+    header.push_back('\n');
+    std::string out = "\x93NUMPY";
+    out.push_back(major);
+    out.push_back(0);
+    out.push_back(static_cast<char>(header.size() & 0xff));
+    out.push_back(static_cast<char>(header.size() >> 8));
+    return out + header + payload;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("write_npy and read_npy round-trip values and shape exactly", "[io][npy]", float, double,
+                   std::uint8_t, std::uint16_t, std::int32_t, std::int64_t)
+{
+    const std::string path = temp_path("roundtrip.npy");
+    for (const vita::shape_t& shape : {vita::shape_t{5}, vita::shape_t{3, 4}, vita::shape_t{2, 3, 2}, vita::shape_t{0, 3}}) {
+        std::vector<TestType> values(static_cast<std::size_t>(vita::numel(shape)));
+        for (std::size_t i = 0; i < values.size(); ++i)
+            values[i] = static_cast<TestType>(i * 7 % 251);
+        vita::io::write_npy(path, values.data(), shape);
+        const auto back = vita::io::read_npy<TestType>(path);
+        CHECK(back.shape == shape);
+        CHECK(back.values == values);
+    }
+    CHECK_FALSE(std::filesystem::exists(path + ".part"));
+    std::remove(path.c_str());
+}
+
+TEST_CASE("read_npy converts the element type on reading", "[io][npy]")
+{
+    const std::string path = temp_path("convert.npy");
+    const std::vector<double> values{0.5, -1.25, 3.0};
+    vita::io::write_npy(path, values.data(), {3});
+    CHECK(vita::io::read_npy<float>(path).values == std::vector<float>{0.5f, -1.25f, 3.0f});
+    const std::vector<std::uint16_t> ids{1, 65535};
+    vita::io::write_npy(path, ids.data(), {2});
+    CHECK(vita::io::read_npy<std::int64_t>(path).values == std::vector<std::int64_t>{1, 65535});
+    std::remove(path.c_str());
+}
+
+TEST_CASE("a version-2.0 header with a bool array is read", "[io][npy]")
+{
+    const std::string path = temp_path("v2.npy");
+    std::string header = "{'descr': '|b1', 'fortran_order': False, 'shape': (2, 2), }";
+    header.append((64 - (12 + header.size() + 1) % 64) % 64, ' ');
+    header.push_back('\n');
+    std::string bytes = "\x93NUMPY";
+    bytes += std::string{'\x02', '\x00'};
+    const auto n = static_cast<std::uint32_t>(header.size());
+    for (int k = 0; k < 4; ++k)
+        bytes.push_back(static_cast<char>((n >> (8 * k)) & 0xff));
+    bytes += header + std::string{'\x01', '\x00', '\x00', '\x01'};
+    write_bytes(path, bytes);
+    const auto a = vita::io::read_npy<std::uint8_t>(path);
+    CHECK(a.shape == vita::shape_t{2, 2});
+    CHECK(a.values == std::vector<std::uint8_t>{1, 0, 0, 1});
+    std::remove(path.c_str());
+}
+
+TEST_CASE("corrupt .npy files are rejected with the file and the reason named", "[io][npy][errors]")
+{
+    const std::string path = temp_path("corrupt.npy");
+    const std::string f4 = "{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3), }";
+    const std::string payload(24, '\0');
+    const auto rejects = [&](const std::string& bytes, const std::string& reason) {
+        write_bytes(path, bytes);
+        CHECK_THROWS_AS(vita::io::read_npy<float>(path), vita::io_error);
+        CHECK_THROWS_WITH(vita::io::read_npy<float>(path), Catch::Matchers::Contains(reason));
+    };
+    rejects("not a numpy file at all", "is not a .npy file (bad magic)");
+    rejects(std::string("\x93NUMPY\x01\x00\x40", 9), "is truncated in its header");
+    rejects(npy_bytes(f4, payload, 4), "unsupported .npy format version 4");
+    rejects(npy_bytes(f4, payload.substr(0, 23)), "is truncated: expected 6 elements of shape (2, 3)");
+    rejects(npy_bytes("{'descr': '<f4', 'fortran_order': True, 'shape': (2, 3), }", payload), "Fortran order");
+    rejects(npy_bytes("{'descr': '>f4', 'fortran_order': False, 'shape': (2, 3), }", payload), "element type '>f4'");
+    rejects(npy_bytes("{'descr': '|O', 'fortran_order': False, 'shape': (2, 3), }", payload), "element type '|O'");
+    rejects(npy_bytes("{'fortran_order': False, 'shape': (2, 3), }", payload), "header has no 'descr' entry");
+    rejects(npy_bytes("{'descr': '<f4', 'fortran_order': False, 'shape': (2, x), }", payload), "malformed shape");
+    std::remove(path.c_str());
+    CHECK_THROWS_AS(vita::io::read_npy<float>(temp_path("missing.npy")), vita::io_error);
+    CHECK_THROWS_WITH(vita::io::read_npy<float>(temp_path("missing.npy")), Catch::Matchers::Contains("cannot open"));
+}
