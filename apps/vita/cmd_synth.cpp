@@ -63,7 +63,8 @@ json class_table_json()
         if (c.traversable)
             positive.push_back(static_cast<int>(c.id));
     }
-    return {{"classes", classes}, {"traversable_ids", positive}};
+    // "traversable" is the class map that `vita pseudo-labels --class-map` reads.
+    return {{"classes", classes}, {"traversable", positive}};
 }
 
 json options_json(const synth_args& a)
@@ -186,7 +187,7 @@ void run_synth(synth_args& a)
     for (const auto& [index, s] : sheet)
         rows.push_back(&s);
     if (!rows.empty())
-        vita::app::png_writer::write(a.out + "/contact_sheet.png", vita::app::contact_sheet(rows, d.annotators));
+        vita::cv::write_image(a.out + "/contact_sheet.png", vita::app::contact_sheet(rows, d.annotators));
 
     json splits = json::object();
     for (const auto& p : plan) {
