@@ -21,6 +21,10 @@ file(GLOB VITA_CORE_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/io/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/synth/test_*.cpp)
 
+# main.cpp defines CATCH_CONFIG_RUNNER before including Catch2, so it can use neither a precompiled
+# header that already holds catch.hpp nor a unity batch that includes another test first.
+set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON SKIP_UNITY_BUILD_INCLUSION ON)
+
 add_executable(vita_tests main.cpp ${VITA_CORE_TEST_SOURCES})
 target_include_directories(vita_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(vita_tests PRIVATE VITA_TEST_DATA_DIR="${VITA_TEST_DATA_DIR}")
@@ -46,6 +50,9 @@ if(VITA_HAS_TORCH)
     target_compile_definitions(vita_torch_tests PRIVATE VITA_TEST_DATA_DIR="${VITA_TEST_DATA_DIR}")
     target_link_libraries(vita_torch_tests PRIVATE vita::torch Catch2::Catch2)
     target_precompile_headers(vita_torch_tests PRIVATE <torch/torch.h> <catch2/catch.hpp>)
+    if(VITA_HAS_OPENCV)
+      target_link_libraries(vita_torch_tests PRIVATE vita::opencv)  # the cv::Mat overloads of vita/nn
+    endif()
     # Fewer, larger translation units: torch headers dominate the compile time.
     set_target_properties(vita_torch_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
     vita_project_target(vita_torch_tests)
