@@ -11,7 +11,11 @@ bash "$root/scripts/setup-debian.sh"
 jobs=${VITA_JOBS:-$(nproc)}
 configs=${VITA_TEST_CONFIGS:-release sanitize}
 launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+if command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  # Hits across clones in different folders, and for the precompiled torch header.
+  export CCACHE_BASEDIR="$root" CCACHE_SLOPPINESS="pch_defines,time_macros,include_file_mtime,include_file_ctime"
+fi
 
 for config in $configs; do
   case $config in

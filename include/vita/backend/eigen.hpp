@@ -153,15 +153,28 @@ struct eigen
     template <class X> static auto abs(const X& x) { return eval(x.abs()); }
     template <class X> static auto sqrt(const X& x) { return eval(x.sqrt()); }
     template <class X> static auto square(const X& x) { return eval(x.square()); }
-    template <class X> static auto sigmoid(const X& x) { return map(x, scalar_math::sigmoid<scalar_type<X>>); }
-    template <class X> static auto log_sigmoid(const X& x) { return map(x, scalar_math::log_sigmoid<scalar_type<X>>); }
+    /// σ(x) = e^{min(x,0)} / (1 + e^{−|x|}): no overflow, full relative accuracy in both tails, and
+    /// vectorised (Eigen's own logistic op clamps its float argument and loses the far tail).
+    template <class X>
+    static auto sigmoid(const X& x)
+    {
+        using T = scalar_type<X>;
+        return eval(x.cwiseMin(T(0)).exp() / ((-x.abs()).exp() + T(1)));
+    }
+    /// log σ(x) = min(x, 0) − log1p(e^{−|x|}), vectorised.
+    template <class X>
+    static auto log_sigmoid(const X& x)
+    {
+        using T = scalar_type<X>;
+        return eval(x.cwiseMin(T(0)) - (-x.abs()).exp().log1p());
+    }
     template <class X> static auto sign(const X& x) { return map(x, scalar_math::sign<scalar_type<X>>); }
 
     template <class X>
     static auto pow(const X& x, double p)
     {
         const auto e = static_cast<scalar_type<X>>(p);
-        return map(x, [e](scalar_type<X> v) { return std::pow(v, e); });
+        return eval(x.pow(e));
     }
 
     template <class X>
@@ -169,32 +182,32 @@ struct eigen
     {
         using T = scalar_type<X>;
         const T l = static_cast<T>(lo), h = static_cast<T>(hi);
-        return map(x, [l, h](T v) { return std::min(std::max(v, l), h); });
+        return eval(x.cwiseMax(l).cwiseMin(h));
     }
 
     template <class A, class Bv, std::enable_if_t<!std::is_arithmetic_v<Bv> && !std::is_arithmetic_v<A>, int> = 0>
-    static auto add(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto v) { return u + v; }); }
+    static auto add(const A& a, const Bv& b) { check_same(a, b, "add"); return eval(a + b); }
     template <class A, class Bv, std::enable_if_t<!std::is_arithmetic_v<Bv> && !std::is_arithmetic_v<A>, int> = 0>
-    static auto sub(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto v) { return u - v; }); }
+    static auto sub(const A& a, const Bv& b) { check_same(a, b, "sub"); return eval(a - b); }
     template <class A, class Bv, std::enable_if_t<!std::is_arithmetic_v<Bv> && !std::is_arithmetic_v<A>, int> = 0>
-    static auto mul(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto v) { return u * v; }); }
+    static auto mul(const A& a, const Bv& b) { check_same(a, b, "mul"); return eval(a * b); }
     template <class A, class Bv, std::enable_if_t<!std::is_arithmetic_v<Bv> && !std::is_arithmetic_v<A>, int> = 0>
-    static auto div(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto v) { return u / v; }); }
+    static auto div(const A& a, const Bv& b) { check_same(a, b, "div"); return eval(a / b); }
     template <class A, class Bv, std::enable_if_t<!std::is_arithmetic_v<Bv> && !std::is_arithmetic_v<A>, int> = 0>
-    static auto maximum(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto v) { return std::max(u, v); }); }
+    static auto maximum(const A& a, const Bv& b) { check_same(a, b, "maximum"); return eval(a.cwiseMax(b)); }
     template <class A, class Bv, std::enable_if_t<!std::is_arithmetic_v<Bv> && !std::is_arithmetic_v<A>, int> = 0>
-    static auto minimum(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto v) { return std::min(u, v); }); }
+    static auto minimum(const A& a, const Bv& b) { check_same(a, b, "minimum"); return eval(a.cwiseMin(b)); }
 
-    template <class X> static auto add(const X& x, double s) { return map(x, [c = cast<X>(s)](auto v) { return v + c; }); }
+    template <class X> static auto add(const X& x, double s) { return eval(x + cast<X>(s)); }
     template <class X> static auto add(double s, const X& x) { return add(x, s); }
-    template <class X> static auto sub(const X& x, double s) { return map(x, [c = cast<X>(s)](auto v) { return v - c; }); }
-    template <class X> static auto sub(double s, const X& x) { return map(x, [c = cast<X>(s)](auto v) { return c - v; }); }
-    template <class X> static auto mul(const X& x, double s) { return map(x, [c = cast<X>(s)](auto v) { return v * c; }); }
+    template <class X> static auto sub(const X& x, double s) { return eval(x - cast<X>(s)); }
+    template <class X> static auto sub(double s, const X& x) { return eval(x.constant(cast<X>(s)) - x); }
+    template <class X> static auto mul(const X& x, double s) { return eval(x * cast<X>(s)); }
     template <class X> static auto mul(double s, const X& x) { return mul(x, s); }
-    template <class X> static auto div(const X& x, double s) { return map(x, [c = cast<X>(s)](auto v) { return v / c; }); }
-    template <class X> static auto div(double s, const X& x) { return map(x, [c = cast<X>(s)](auto v) { return c / v; }); }
-    template <class X> static auto maximum(const X& x, double s) { return map(x, [c = cast<X>(s)](auto v) { return std::max(v, c); }); }
-    template <class X> static auto minimum(const X& x, double s) { return map(x, [c = cast<X>(s)](auto v) { return std::min(v, c); }); }
+    template <class X> static auto div(const X& x, double s) { return eval(x / cast<X>(s)); }
+    template <class X> static auto div(double s, const X& x) { return eval(x.constant(cast<X>(s)) / x); }
+    template <class X> static auto maximum(const X& x, double s) { return eval(x.cwiseMax(cast<X>(s))); }
+    template <class X> static auto minimum(const X& x, double s) { return eval(x.cwiseMin(cast<X>(s))); }
 
     /// 1 where x > s, else 0 (same element type).
     template <class X>
@@ -383,17 +396,10 @@ private:
     template <class A, class Bv>
     static void check_same(const A& a, const Bv& b, const char* what)
     {
+        static_assert(std::is_same_v<scalar_type<A>, scalar_type<Bv>>, "vita: operands must have the same element type");
         if (shape(a) != shape(b))
             throw shape_error(std::string(what) + ": operands have shapes " + to_string(shape(a)) + " and " +
                               to_string(shape(b)));
-    }
-
-    template <class A, class Bv, class F>
-    static auto zip(const A& a, const Bv& b, F f)
-    {
-        static_assert(std::is_same_v<scalar_type<A>, scalar_type<Bv>>, "vita: operands must have the same element type");
-        check_same(a, b, "element-wise operation");
-        return tensor<scalar_type<A>, detail::eigen_rank_v<A>>(a.binaryExpr(b, f));
     }
 
     template <class X>

@@ -1,0 +1,136 @@
+// The PDT training loss (3 hypotheses, focal + Tversky each) at the paper's resolution: value and
+// gradient with respect to (1, 3, 512, 512) float logits, single-threaded. Rows: the analytic
+// value_and_grad on every backend (one generic source) and LibTorch autograd through the same
+// generic forward. At the end the program prints each row's time relative to LibTorch autograd,
+// measured in this run (results: docs/performance.md, "PDT loss").
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <vita/backend/eigen.hpp>
+#include <vita/backend/xtensor.hpp>
+#include <vita/strategy/pdt.hpp>
+#ifdef VITA_WITH_TORCH
+#include <ATen/Parallel.h>
+#include <vita/backend/torch.hpp>
+#endif
+
+namespace {
+
+constexpr std::int64_t K = 3, H = 512, W = 512;
+
+struct inputs
+{
+    std::vector<float> logits, target;
+    inputs() : logits(K * H * W), target(H * W)
+    {
+        std::mt19937 g(7);
+        std::normal_distribution<float> n(0.f, 3.f);
+        for (auto& x : logits)
+            x = n(g);
+        std::bernoulli_distribution b(0.4);
+        for (auto& y : target)
+            y = b(g) ? 1.f : 0.f;
+    }
+};
+
+const inputs& data()
+{
+    static const inputs in;
+    return in;
+}
+
+void eigen_analytic(benchmark::State& state)
+{
+    const auto& d = data();
+    const auto x = vita::backend::eigen::view(d.logits.data(), std::array<Eigen::Index, 4>{1, K, H, W});
+    const auto y = vita::backend::eigen::view(d.target.data(), std::array<Eigen::Index, 3>{1, H, W});
+    const vita::strategy::pdt pdt;
+    for (auto _ : state)
+        benchmark::DoNotOptimize(pdt.value_and_grad(x, y));
+}
+
+void xtensor_analytic(benchmark::State& state)
+{
+    const auto& d = data();
+    const auto x = vita::backend::xtensor::view(d.logits.data(), {1, K, H, W});
+    const auto y = vita::backend::xtensor::view(d.target.data(), {1, H, W});
+    const vita::strategy::pdt pdt;
+    for (auto _ : state)
+        benchmark::DoNotOptimize(pdt.value_and_grad(x, y));
+}
+
+#ifdef VITA_WITH_TORCH
+void torch_analytic(benchmark::State& state)
+{
+    at::set_num_threads(1);
+    const auto& d = data();
+    const auto x = vita::backend::torch::view(d.logits.data(), {1, K, H, W});
+    const auto y = vita::backend::torch::view(d.target.data(), {1, H, W});
+    const vita::strategy::pdt pdt;
+    torch::NoGradGuard no_grad;
+    for (auto _ : state)
+        benchmark::DoNotOptimize(pdt.value_and_grad(x, y));
+}
+
+void torch_autograd(benchmark::State& state)
+{
+    at::set_num_threads(1);
+    const auto& d = data();
+    const auto y = vita::backend::torch::view(d.target.data(), {1, H, W});
+    const vita::strategy::pdt pdt;
+    for (auto _ : state) {
+        auto x = vita::backend::torch::view(d.logits.data(), {1, K, H, W}).clone().set_requires_grad(true);
+        pdt(x, y).backward();
+        benchmark::DoNotOptimize(x.grad());
+    }
+}
+#endif
+
+/// Prints every row's time relative to the LibTorch autograd row of this run.
+class ratio_reporter : public benchmark::ConsoleReporter
+{
+public:
+    void ReportRuns(const std::vector<Run>& runs) override
+    {
+        ConsoleReporter::ReportRuns(runs);
+        for (const auto& r : runs)
+            times_[r.benchmark_name()] = r.GetAdjustedRealTime();
+    }
+    void Finalize() override
+    {
+        ConsoleReporter::Finalize();
+        const auto base = times_.find("torch_autograd");
+        if (base == times_.end())
+            return;
+        std::printf("\nspeed-up over LibTorch autograd (same run, single thread):\n");
+        for (const auto& [name, t] : times_)
+            std::printf("  %-18s %6.2fx\n", name.c_str(), base->second / t);
+    }
+
+private:
+    std::map<std::string, double> times_;
+};
+
+}  // namespace
+
+BENCHMARK(eigen_analytic)->Unit(benchmark::kMillisecond);
+BENCHMARK(xtensor_analytic)->Unit(benchmark::kMillisecond);
+#ifdef VITA_WITH_TORCH
+BENCHMARK(torch_analytic)->Unit(benchmark::kMillisecond);
+BENCHMARK(torch_autograd)->Unit(benchmark::kMillisecond);
+#endif
+
+int main(int argc, char** argv)
+{
+    benchmark::Initialize(&argc, argv);
+    ratio_reporter reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+    benchmark::Shutdown();
+    return 0;
+}
