@@ -1,8 +1,6 @@
 // The finite-difference stencil: tangents on planes, at borders and across jumps.
 #include <catch2/catch.hpp>
 
-#include <optional>
-
 #include <vita/geometry/normals.hpp>
 
 using namespace vita::geometry;
@@ -11,11 +9,9 @@ TEST_CASE("a flat plane gives the normal (0, 0, 1)", "[geometry][normals]")
 {
     const central_differences stencil{};
     const auto point = [](double u, double v) { return vec3{u, v, 2.0}; };
-    const auto tu = stencil.tangent(point(1, 1), true, true, [&] { return point(0, 1); }, [&] { return point(2, 1); });
-    const auto tv = stencil.tangent(point(1, 1), true, true, [&] { return point(1, 0); }, [&] { return point(1, 2); });
-    REQUIRE(tu);
-    REQUIRE(tv);
-    const vec3 n = cross(*tu, *tv);
+    const vec3 tu = stencil(point(1, 1), point(0, 1), true, point(2, 1), true);
+    const vec3 tv = stencil(point(1, 1), point(1, 0), true, point(1, 2), true);
+    const vec3 n = cross(tu, tv);
     CHECK(n.x == 0);
     CHECK(n.y == 0);
     CHECK(n.z > 0);
@@ -24,21 +20,22 @@ TEST_CASE("a flat plane gives the normal (0, 0, 1)", "[geometry][normals]")
 TEST_CASE("the stencil goes one-sided at borders and across jumps, or gives up, as configured", "[geometry][normals]")
 {
     const vec3 p0{1, 0, 1}, prev{0, 0, 1}, next_flat{2, 0, 1}, next_jump{2, 0, 9};
-    const auto at = [](const vec3& p) { return [p] { return p; }; };
+    const auto is_zero = [](const vec3& v) { return v.x == 0 && v.y == 0 && v.z == 0; };
     central_differences stencil{};
     // both neighbours on the plane: the central difference
-    CHECK(stencil.tangent(p0, true, true, at(prev), at(next_flat))->x == 2);
+    CHECK(stencil(p0, prev, true, next_flat, true).x == 2);
     // a jump on the next side: the backward difference
-    const auto across = stencil.tangent(p0, true, true, at(prev), at(next_jump));
-    CHECK(across->x == 1);
-    CHECK(across->z == 0);
+    const vec3 across = stencil(p0, prev, true, next_jump, true);
+    CHECK(across.x == 1);
+    CHECK(across.z == 0);
     // at the border: one-sided, or nothing
-    CHECK(stencil.tangent(p0, false, true, at(prev), at(next_flat))->x == 1);
-    CHECK_FALSE(stencil.tangent(p0, false, false, at(prev), at(next_flat)));
+    CHECK(stencil(p0, prev, false, next_flat, true).x == 1);
+    CHECK(stencil(p0, prev, true, next_flat, false).x == 1);
+    CHECK(is_zero(stencil(p0, prev, false, next_flat, false)));
     stencil.at_border = border::invalid;
-    CHECK_FALSE(stencil.tangent(p0, false, true, at(prev), at(next_flat)));
+    CHECK(is_zero(stencil(p0, prev, false, next_flat, true)));
     stencil.at_edges = occlusion::keep;
-    CHECK(stencil.tangent(p0, true, true, at(prev), at(next_jump))->z == 8);
+    CHECK(stencil(p0, prev, true, next_jump, true).z == 8);
     stencil.at_edges = occlusion::invalid;
-    CHECK_FALSE(stencil.tangent(p0, true, true, at(prev), at(next_jump)));
+    CHECK(is_zero(stencil(p0, prev, true, next_jump, true)));
 }

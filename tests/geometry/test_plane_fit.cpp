@@ -118,3 +118,14 @@ TEMPLATE_TEST_CASE("the radix lower median equals the sorted lower median of the
     const std::vector<TestType> ties(999, TestType(3.5));
     CHECK(lower_median_of_positive(ties.data(), ties.size()) == TestType(3.5));
 }
+
+TEST_CASE("a fixed plane is returned as given and must be a unit normal", "[geometry][plane_fit]")
+{
+    const auto none = [](const auto&) {};
+    const fixed_plane fit{{{0, 0, 1}, 2.5, 0}};
+    const auto plane = fit(none);
+    REQUIRE(plane);
+    CHECK(plane->offset == 2.5);
+    const fixed_plane not_unit{{{0, 0, 2}, 1, 0}};
+    CHECK_THROWS_AS(not_unit(none), vita::argument_error);
+}

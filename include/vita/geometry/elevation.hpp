@@ -17,9 +17,17 @@ namespace vita::geometry {
 /// @code
 /// double g = vita::geometry::elevation_risk(plane.signed_distance(x), 3.0);
 /// @endcode
-inline double elevation_risk(double signed_height, double beta)
+template <class T>
+T elevation_risk(T signed_height, T beta)
 {
-    return signed_height > 0 ? -std::expm1(-beta * signed_height) : 0.0;
+    const T x = beta * signed_height;
+    if (!(x > T(0)))
+        return T(0);
+    // Ground pixels sit at h ≈ 0 up to rounding; there 1 − e^{−x} = x − x²/2 + x³/6 to within
+    // x⁴/24 < 5·10⁻¹⁴, which spares the library call for about half of all ground pixels.
+    if (x < T(1e-3))
+        return x * (T(1) - x * (T(0.5) - x * T(1.0 / 6)));
+    return -std::expm1(-x);
 }
 
 }  // namespace vita::geometry

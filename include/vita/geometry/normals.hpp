@@ -9,9 +9,6 @@
 ///     \qquad \mathbf n_{rc} = \frac{\mathbf t_u \times \mathbf t_v}{\|\mathbf t_u \times \mathbf t_v\|}. \f]
 /// For the pseudo-3D points (u', v', d) this is \f$\mathbf n \propto (-\partial d/\partial u', -\partial d/\partial v', 1)\f$.
 
-#include <cstdint>
-#include <optional>
-
 #include <vita/geometry/vec3.hpp>
 
 namespace vita::geometry {
@@ -47,29 +44,32 @@ struct central_differences
     /// 2 separates planes (ratio 1 exactly, ≈ 1 under mild noise or curvature) from jumps.
     double edge_ratio = 2.0;
 
-    /// The tangent along one axis at `p0`, given whether the previous/next neighbour exists and
-    /// callables that return their points; `std::nullopt` if the policy gives the pixel no tangent.
-    template <class Prev, class Next>
-    std::optional<vec3> tangent(const vec3& p0, bool has_prev, bool has_next, const Prev& prev, const Next& next) const
+    /// The tangent along one axis at `p0` from its neighbours `prev` and `next` (ignored where
+    /// `has_prev`/`has_next` is false). Where the policy gives the pixel no tangent it returns the
+    /// zero vector, so that the normal (a cross product with it) is zero and the pixel invalid.
+    template <class T>
+    basic_vec3<T> operator()(const basic_vec3<T>& p0, const basic_vec3<T>& prev, bool has_prev,
+                             const basic_vec3<T>& next, bool has_next) const
     {
         if (has_prev && has_next) {
-            const vec3 forward = next() - p0, backward = p0 - prev();
             if (at_edges == occlusion::keep)
-                return forward + backward;
-            const double f2 = squared_norm(forward), b2 = squared_norm(backward), r2 = edge_ratio * edge_ratio;
-            if (f2 > r2 * b2)
-                return at_edges == occlusion::one_sided ? std::optional<vec3>(backward) : std::nullopt;
+                return next - prev;
+            const basic_vec3<T> forward = next - p0, backward = p0 - prev;
+            const T f2 = squared_norm(forward), b2 = squared_norm(backward);
+            const T r2 = static_cast<T>(edge_ratio * edge_ratio);
+            if (f2 > r2 * b2)  // the forward side spans a depth jump
+                return at_edges == occlusion::one_sided ? backward : basic_vec3<T>{};
             if (b2 > r2 * f2)
-                return at_edges == occlusion::one_sided ? std::optional<vec3>(forward) : std::nullopt;
-            return forward + backward;
+                return at_edges == occlusion::one_sided ? forward : basic_vec3<T>{};
+            return next - prev;
         }
         if (at_border == border::invalid)
-            return std::nullopt;
+            return {};
         if (has_next)
-            return next() - p0;
+            return next - p0;
         if (has_prev)
-            return p0 - prev();
-        return std::nullopt;
+            return p0 - prev;
+        return {};
     }
 };
 

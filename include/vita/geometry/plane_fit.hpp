@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// Ground-plane fit policies over the traversable points: least squares (the paper's SVD, done as a
-/// 3×3 scatter-matrix eigen-solve) and iteratively reweighted least squares (robust to mislabelled
-/// pixels).
+/// 3×3 scatter-matrix eigen-solve), iteratively reweighted least squares (robust to mislabelled
+/// pixels), and a known plane that skips the fit.
 ///
 /// A fit policy is a struct with
 /// `template <class ForEachPoint> std::optional<ground_plane> operator()(const ForEachPoint& points) const`,
@@ -164,6 +164,25 @@ struct irls
             if (converged)
                 break;
         }
+        return plane;
+    }
+};
+
+/// A known ground plane instead of a fit, e.g. from the camera's calibrated mounting height and
+/// pitch (beyond the paper). Visits no point; `plane` must be in the projection's frame and
+/// scale (for `pseudo_3d` with median scaling that is the normalised pseudo-3D frame).
+///
+/// @code
+/// vita::geometry::fixed_plane fit{{{0, -0.94, -0.34}, -1.5}};   // pinhole frame, camera 1.5 m above the ground
+/// @endcode
+struct fixed_plane
+{
+    ground_plane plane{};
+
+    template <class ForEachPoint>
+    std::optional<ground_plane> operator()(const ForEachPoint&) const
+    {
+        check_arg(std::abs(norm(plane.normal) - 1) < 1e-6, "fixed_plane.normal", "must be a unit vector");
         return plane;
     }
 };

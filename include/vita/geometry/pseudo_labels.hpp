@@ -148,14 +148,28 @@ struct pseudo_labeler
             depth_ratio_scale = 1.0;
         }
 
-        // 3–4. ground plane over the selected valid pixels
+        // 3. points, stored per component in T (0 where invalid): fit and per-pixel pass read them
+        std::vector<T> px(inv.size()), py(inv.size()), pz(inv.size());
+        for (std::int64_t r = 0; r < rows; ++r)
+            for (std::int64_t c = 0; c < cols; ++c) {
+                const std::int64_t i = r * cols + c;
+                if (inv[i] > 0) {
+                    const vec3 p = point(r, c, static_cast<double>(inv[i]));
+                    px[i] = static_cast<T>(p.x);
+                    py[i] = static_cast<T>(p.y);
+                    pz[i] = static_cast<T>(p.z);
+                }
+            }
+        const auto at = [&](std::int64_t i) { return basic_vec3<T>{px[i], py[i], pz[i]}; };
+
+        // 4. ground plane over the selected valid pixels
         auto fit_where = [&](const auto& selected) {
             return plane_fit([&](const auto& visit) {
                 for (std::int64_t r = 0; r < rows; ++r)
                     for (std::int64_t c = 0; c < cols; ++c) {
                         const std::int64_t i = r * cols + c;
                         if (inv[i] > 0 && selected(r, c, i))
-                            visit(point(r, c, static_cast<double>(inv[i])));
+                            visit(vec3_cast<double>(at(i)));
                     }
             });
         };
@@ -181,38 +195,33 @@ struct pseudo_labeler
         }
         const ground_plane ground = projection.orient(*plane);
 
-        // 5. fused per-pixel pass: normal, slope risk, elevation risk, validity
+        // 5. per-pixel pass in T: normal, slope risk, elevation risk, validity
         pseudo_labels_result<image<T>> out{image<T>(rows, cols), image<T>(rows, cols), image<T>(rows, cols),
                                            ground, median, 0, used_fallback};
         T* slope = out.slope.values.data();
         T* elevation = out.elevation.values.data();
         T* valid = out.valid.values.data();
         const T* d = inv.data();
+        const basic_vec3<T> n_gnd = vec3_cast<T>(ground.normal);
+        const T b_gnd = static_cast<T>(ground.offset), beta_t = static_cast<T>(beta);
+        const T ratio_scale = static_cast<T>(depth_ratio_scale);
         std::int64_t labelled = 0;
         for (std::int64_t r = 0; r < rows; ++r)
             for (std::int64_t c = 0; c < cols; ++c) {
                 const std::int64_t i = r * cols + c;
                 if (!(d[i] > 0))
                     continue;
-                const vec3 p0 = point(r, c, static_cast<double>(d[i]));
-                const auto tu = stencil.tangent(
-                    p0, c > 0 && d[i - 1] > 0, c + 1 < cols && d[i + 1] > 0,
-                    [&] { return point(r, c - 1, static_cast<double>(d[i - 1])); },
-                    [&] { return point(r, c + 1, static_cast<double>(d[i + 1])); });
-                if (!tu)
+                const basic_vec3<T> p0 = at(i);
+                const std::int64_t left = c > 0 ? i - 1 : i, right = c + 1 < cols ? i + 1 : i;
+                const std::int64_t up = r > 0 ? i - cols : i, down = r + 1 < rows ? i + cols : i;
+                const basic_vec3<T> tu =
+                    stencil(p0, at(left), left != i && d[left] > 0, at(right), right != i && d[right] > 0);
+                const basic_vec3<T> tv = stencil(p0, at(up), up != i && d[up] > 0, at(down), down != i && d[down] > 0);
+                const basic_vec3<T> normal = cross(tu, tv);  // zero where the stencil gave no tangent
+                if (!(squared_norm(normal) > T(0)))
                     continue;
-                const auto tv = stencil.tangent(
-                    p0, r > 0 && d[i - cols] > 0, r + 1 < rows && d[i + cols] > 0,
-                    [&] { return point(r - 1, c, static_cast<double>(d[i - cols])); },
-                    [&] { return point(r + 1, c, static_cast<double>(d[i + cols])); });
-                if (!tv)
-                    continue;
-                const vec3 normal = cross(*tu, *tv);
-                if (!(squared_norm(normal) > 0))
-                    continue;
-                slope[i] = static_cast<T>(
-                    slope_risk(normal, ground.normal, static_cast<double>(d[i]) * depth_ratio_scale));
-                elevation[i] = static_cast<T>(elevation_risk(ground.signed_distance(p0), beta));
+                slope[i] = slope_risk(normal, n_gnd, d[i] * ratio_scale);
+                elevation[i] = elevation_risk(dot(p0, n_gnd) - b_gnd, beta_t);
                 valid[i] = T(1);
                 ++labelled;
             }

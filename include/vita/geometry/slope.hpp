@@ -19,10 +19,11 @@ namespace vita::geometry {
 /// @code
 /// double g = vita::geometry::slope_risk(n, plane.normal, d / median_d);
 /// @endcode
-inline double slope_risk(const vec3& normal, const vec3& ground_normal, double depth_ratio)
+template <class T>
+T slope_risk(const basic_vec3<T>& normal, const basic_vec3<T>& ground_normal, T depth_ratio)
 {
-    const double cosine = std::abs(dot(normal, ground_normal)) / norm(normal);
-    return std::clamp((1.0 - cosine) * depth_ratio, 0.0, 1.0);
+    const T cosine = std::abs(dot(normal, ground_normal)) / norm(normal);
+    return std::clamp((T(1) - cosine) * depth_ratio, T(0), T(1));
 }
 
 }  // namespace vita::geometry

@@ -1,28 +1,65 @@
 #pragma once
 /// @file
-/// A 3-vector of doubles with the few operations the geometry needs (dot, cross, norm).
-/// Geometry reductions run in double whatever the element type of the depth map, so that sums
-/// over a few hundred thousand pixels keep their precision.
+/// A 3-vector with the few operations the geometry needs (dot, cross, norm).
+///
+/// `vec3` (double) carries reductions and the ground plane: sums over a few hundred thousand
+/// pixels keep their precision whatever the element type of the depth map. The per-pixel pass
+/// runs in the map's own element type (`basic_vec3<float>` for float maps), branch-free, so
+/// that it vectorises.
 
 #include <cmath>
 
 namespace vita::geometry {
 
 /// A point or direction in the pseudo-3D or camera frame.
-struct vec3
+template <class T>
+struct basic_vec3
 {
-    double x = 0, y = 0, z = 0;
+    T x = 0, y = 0, z = 0;
 };
 
-inline vec3 operator+(const vec3& a, const vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline vec3 operator-(const vec3& a, const vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline vec3 operator*(double s, const vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
-inline double dot(const vec3& a, const vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline vec3 cross(const vec3& a, const vec3& b)
+using vec3 = basic_vec3<double>;
+
+template <class T>
+basic_vec3<T> operator+(const basic_vec3<T>& a, const basic_vec3<T>& b)
+{
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class T>
+basic_vec3<T> operator-(const basic_vec3<T>& a, const basic_vec3<T>& b)
+{
+    return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class T>
+basic_vec3<T> operator*(T s, const basic_vec3<T>& a)
+{
+    return {s * a.x, s * a.y, s * a.z};
+}
+template <class T>
+T dot(const basic_vec3<T>& a, const basic_vec3<T>& b)
+{
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class T>
+basic_vec3<T> cross(const basic_vec3<T>& a, const basic_vec3<T>& b)
 {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-inline double squared_norm(const vec3& a) { return dot(a, a); }
-inline double norm(const vec3& a) { return std::sqrt(dot(a, a)); }
+template <class T>
+T squared_norm(const basic_vec3<T>& a)
+{
+    return dot(a, a);
+}
+template <class T>
+T norm(const basic_vec3<T>& a)
+{
+    return std::sqrt(dot(a, a));
+}
+/// `a` with its components converted to `T`.
+template <class T, class U>
+basic_vec3<T> vec3_cast(const basic_vec3<U>& a)
+{
+    return {static_cast<T>(a.x), static_cast<T>(a.y), static_cast<T>(a.z)};
+}
 
 }  // namespace vita::geometry
