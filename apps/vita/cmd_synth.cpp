@@ -97,7 +97,8 @@ json options_json(const synth_args& a)
         {"render", {{"max_distance", d.render.max_distance}, {"step_pixels", d.render.step_pixels},
                     {"refine_iterations", d.render.refine_iterations}, {"shadows", d.render.shadows}}},
         {"teacher", {{"scale", {d.teacher.scale_min, d.teacher.scale_max}}, {"shift", {d.teacher.shift_min, d.teacher.shift_max}},
-                     {"blur_sigma", d.teacher.blur_sigma}, {"noise", d.teacher.noise}, {"missing_fraction", d.teacher.missing_fraction}}},
+                     {"distortion", d.teacher.distortion}, {"noise", d.teacher.noise}, {"blur_sigma", d.teacher.blur_sigma},
+                     {"missing_fraction", d.teacher.missing_fraction}}},
         {"annotators", annotators},
         {"evaluation", {{"max_slope_deg", d.evaluation.max_slope_deg}, {"max_elevation_m", d.evaluation.max_elevation}}},
     };
@@ -234,8 +235,9 @@ void add_synth(CLI::App& parent)
     cmd->add_option("--low-light-probability", d.scene.appearance.low_light_probability,
                     "Chance of dusk light with sensor noise per scene");
     cmd->add_option("--object-density", d.scene.objects.density, "Multiplier of the biome's number of trees, bushes and rocks");
-    cmd->add_option("--teacher-blur", d.teacher.blur_sigma, "Blur of the simulated depth teacher (pixels)");
-    cmd->add_option("--teacher-noise", d.teacher.noise, "Noise of the teacher, relative to its range");
+    cmd->add_option("--teacher-distortion", d.teacher.distortion, "Smooth relative distortion of the simulated depth teacher");
+    cmd->add_option("--teacher-noise", d.teacher.noise, "Per-pixel noise of the teacher before its blur, relative to its range");
+    cmd->add_option("--teacher-blur", d.teacher.blur_sigma, "Blur of the teacher (pixels)");
     cmd->add_option("--teacher-missing", d.teacher.missing_fraction, "Fraction of teacher pixels left missing (NaN)");
     cmd->add_option("--max-slope", d.evaluation.max_slope_deg, "Evaluation label: steepest traversable slope (degrees)");
     cmd->add_option("--max-elevation", d.evaluation.max_elevation,

@@ -48,12 +48,13 @@ fit least_squares(const std::vector<float>& x, const std::vector<float>& d)
 
 }  // namespace
 
-TEST_CASE("Before blur and noise the teacher is an affine function of the true inverse depth", "[synth][teacher]")
+TEST_CASE("Before distortion, noise and blur the teacher is an affine function of the true inverse depth", "[synth][teacher]")
 {
     const frame& f = test_frame();
     teacher_options o;
-    o.blur_sigma = 0.0;
+    o.distortion = 0.0;
     o.noise = 0.0;
+    o.blur_sigma = 0.0;
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
         const auto t = simulate_teacher(f, o, seed);
         const fit ls = least_squares(f.inverse_depth, t.inverse_depth);
@@ -65,19 +66,26 @@ TEST_CASE("Before blur and noise the teacher is an affine function of the true i
     }
 }
 
-TEST_CASE("The teacher's noise has the requested level and its blur keeps the affine trend", "[synth][teacher]")
+TEST_CASE("The teacher's noise has the requested level; distortion and blur keep the affine trend", "[synth][teacher]")
 {
     const frame& f = test_frame();
     float max_inverse = 0;
     for (float v : f.inverse_depth)
         max_inverse = std::max(max_inverse, v);
     teacher_options o;
+    o.distortion = 0.0;
     o.blur_sigma = 0.0;
     o.noise = 0.02;
     const auto noisy = simulate_teacher(f, o, 3);
     const fit ls = least_squares(f.inverse_depth, noisy.inverse_depth);
     CHECK(ls.residual_rms == Approx(0.02 * noisy.scale * max_inverse).epsilon(0.1));
     o.noise = 0.0;
+    o.distortion = 0.05;
+    const auto distorted = simulate_teacher(f, o, 3);
+    const fit warped = least_squares(f.inverse_depth, distorted.inverse_depth);
+    CHECK(warped.residual_rms > 1e-4);
+    CHECK(warped.scale == Approx(distorted.scale).epsilon(0.1));
+    o.distortion = 0.0;
     o.blur_sigma = 1.0;
     const auto blurred = simulate_teacher(f, o, 3);
     CHECK(least_squares(f.inverse_depth, blurred.inverse_depth).scale == Approx(blurred.scale).epsilon(0.05));
