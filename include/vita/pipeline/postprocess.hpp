@@ -19,6 +19,7 @@
 #include <vita/core/error.hpp>
 #include <vita/core/shape.hpp>
 #include <vita/fusion/conservative_product.hpp>
+#include <vita/pipeline/detail/lanes.hpp>
 #include <vita/uncertainty/confidence.hpp>
 #include <vita/uncertainty/moments.hpp>
 #include <vita/uncertainty/normalization.hpp>
@@ -111,13 +112,20 @@ struct postprocess
     ///
     /// `semantic_logits` holds numel(`semantic_shape`) values, (K, H, W) or (B, K, H, W);
     /// `geometric_logits` holds the matching (2, H, W) or (B, 2, H, W) values. Returns the four
-    /// maps as row-major vectors of B·H·W values. T is float or double.
+    /// maps as row-major vectors of B·H·W values. T is float or double. The pixels go through the
+    /// policies 64 bytes at a time (16 floats or 8 doubles, see <vita/pipeline/detail/lanes.hpp>),
+    /// the remainder one by one through the scalar backend.
+    ///
+    /// `reuse` recycles the vectors of an earlier result (value in, value out): in a loop over
+    /// frames, `out = post.fused(sem, geo, shape, std::move(out));` allocates nothing after the
+    /// first frame, which at 512×512 saves more time than the arithmetic takes.
     template <class T>
     postprocess_result<std::vector<T>> fused(const T* semantic_logits, const T* geometric_logits,
-                                             const shape_t& semantic_shape) const
+                                             const shape_t& semantic_shape,
+                                             postprocess_result<std::vector<T>> reuse = {}) const
     {
         static_assert(std::is_floating_point_v<T>, "vita: fused post-processing needs float or double logits");
-        using S = backend_for_t<T>;
+        using V = detail::lanes<T, 64 / sizeof(T)>;
         const int axis = uncertainty::detail::hypothesis_axis(semantic_shape, "semantic_logits");
         check_arg(semantic_logits != nullptr, "semantic_logits", "is a null pointer");
         check_arg(geometric_logits != nullptr, "geometric_logits", "is a null pointer");
@@ -125,54 +133,97 @@ struct postprocess
         const std::int64_t k_count = semantic_shape[axis];
         const std::int64_t pixels = semantic_shape[axis + 1] * semantic_shape[axis + 2];
         const auto n = static_cast<std::size_t>(images * pixels);
-        postprocess_result<std::vector<T>> out{std::vector<T>(n), std::vector<T>(n), std::vector<T>(n),
-                                               std::vector<T>(n)};
-        std::vector<T> p(static_cast<std::size_t>(k_count));
+        postprocess_result<std::vector<T>> out = std::move(reuse);
+        for (auto* map : {&out.probability, &out.uncertainty, &out.confidence, &out.traversability})
+            map->resize(n);  // every value is written below
+        std::vector<V> p_lanes(static_cast<std::size_t>(k_count));
+        std::vector<T> p_scalar(static_cast<std::size_t>(k_count));
 
         for (std::int64_t b = 0; b < images; ++b) {
-            const T* sem = semantic_logits + b * k_count * pixels;
-            const T* geo = geometric_logits + b * 2 * pixels;
-            T* mean = out.probability.data() + b * pixels;
-            T* u = out.uncertainty.data() + b * pixels;
-            T* c = out.confidence.data() + b * pixels;
-            T* t = out.traversability.data() + b * pixels;
-
-            // Pass 1: P, p_var (accumulated in double, as the host backends' reductions), u and max u.
+            const fused_image<T> im{semantic_logits + b * k_count * pixels,  geometric_logits + b * 2 * pixels,
+                                    b, k_count, pixels,
+                                    out.probability.data() + b * pixels,  out.uncertainty.data() + b * pixels,
+                                    out.confidence.data() + b * pixels,   out.traversability.data() + b * pixels};
+            const std::int64_t body = pixels - pixels % detail::width_v<V>;
             T u_max = std::numeric_limits<T>::lowest();
-            for (std::int64_t i = 0; i < pixels; ++i) {
-                double sum = 0;
-                for (std::int64_t k = 0; k < k_count; ++k) {
-                    const T logit = sem[k * pixels + i];
-                    if (!std::isfinite(logit))
-                        throw_not_finite("semantic_logits", (b * k_count + k) * pixels + i);
-                    p[k] = S::sigmoid(logit);
-                    sum += p[k];
-                }
-                const T m = static_cast<T>(sum / static_cast<double>(k_count));
-                double squares = 0;
-                for (std::int64_t k = 0; k < k_count; ++k)
-                    squares += S::square(S::sub(p[k], m));
-                mean[i] = m;
-                u[i] = measure(m, static_cast<T>(squares / static_cast<double>(k_count)));
-                u_max = std::max(u_max, u[i]);
-            }
-            // Pass 2: C and T.
-            for (std::int64_t i = 0; i < pixels; ++i) {
-                const T g_slope = geo[i], g_elev = geo[pixels + i];
-                if (!std::isfinite(g_slope) || !std::isfinite(g_elev))
-                    throw_not_finite("geometric_logits", b * 2 * pixels + (std::isfinite(g_slope) ? pixels + i : i));
-                c[i] = confidence(normalize.apply(u[i], u_max));
-                t[i] = fuse(c[i], mean[i], S::sigmoid(g_slope), S::sigmoid(g_elev));
-            }
+            for (std::int64_t i = 0; i < body; i += detail::width_v<V>)
+                u_max = std::max(u_max, first_pass(im, i, p_lanes));
+            for (std::int64_t i = body; i < pixels; ++i)
+                u_max = std::max(u_max, first_pass(im, i, p_scalar));
+            for (std::int64_t i = 0; i < body; i += detail::width_v<V>)
+                second_pass<V>(im, i, u_max);
+            for (std::int64_t i = body; i < pixels; ++i)
+                second_pass<T>(im, i, u_max);
         }
         return out;
     }
 
 private:
-    [[noreturn]] static void throw_not_finite(const char* name, std::int64_t index)
+    /// One image of the fused pass: its inputs and outputs.
+    template <class T>
+    struct fused_image
     {
+        const T* semantic;
+        const T* geometric;
+        std::int64_t index, k_count, pixels;
+        T *probability, *uncertainty, *confidence, *traversability;
+    };
+
+    /// P and u of the pixels at i (one V's worth); returns their largest u.
+    template <class T, class V>
+    T first_pass(const fused_image<T>& im, std::int64_t i, std::vector<V>& p) const
+    {
+        using L = backend_for_t<V>;
+        bool finite = true;
+        for (std::int64_t k = 0; k < im.k_count; ++k) {
+            const V logit = detail::load<V>(im.semantic + k * im.pixels + i);
+            finite &= L::all_finite(logit);
+            p[k] = L::sigmoid(logit);
+        }
+        if (!finite)
+            throw_not_finite("semantic_logits", im.semantic, im.k_count, im.pixels, i, detail::width_v<V>,
+                             im.index * im.k_count * im.pixels);
+        V sum = p[0];
+        for (std::int64_t k = 1; k < im.k_count; ++k)
+            sum = L::add(sum, p[k]);
+        const V mean = L::div(sum, static_cast<double>(im.k_count));
+        V squares = L::square(L::sub(p[0], mean));
+        for (std::int64_t k = 1; k < im.k_count; ++k)
+            squares = L::add(squares, L::square(L::sub(p[k], mean)));
+        const V u = measure(mean, L::div(squares, static_cast<double>(im.k_count)));
+        detail::store(im.probability + i, mean);
+        detail::store(im.uncertainty + i, u);
+        return detail::max_lane(u);
+    }
+
+    /// C and T of the pixels at i, given the image's largest u.
+    template <class V, class T>
+    void second_pass(const fused_image<T>& im, std::int64_t i, T u_max) const
+    {
+        using L = backend_for_t<V>;
+        const V g_slope = detail::load<V>(im.geometric + i), g_elev = detail::load<V>(im.geometric + im.pixels + i);
+        if (!L::all_finite(g_slope) || !L::all_finite(g_elev))
+            throw_not_finite("geometric_logits", im.geometric, 2, im.pixels, i, detail::width_v<V>,
+                             im.index * 2 * im.pixels);
+        const V u = detail::load<V>(im.uncertainty + i);
+        const V c = confidence(normalize.apply(u, L::full_like(u, u_max)));
+        detail::store(im.confidence + i, c);
+        detail::store(im.traversability + i,
+                      fuse(c, detail::load<V>(im.probability + i), L::sigmoid(g_slope), L::sigmoid(g_elev)));
+    }
+
+    /// Throws naming the first non-finite value among `channels` × `width` values at i.
+    template <class T>
+    [[noreturn]] static void throw_not_finite(const char* name, const T* base, std::int64_t channels,
+                                              std::int64_t pixels, std::int64_t i, int width, std::int64_t offset)
+    {
+        std::int64_t index = -1;
+        for (std::int64_t k = 0; k < channels && index < 0; ++k)
+            for (int j = 0; j < width && index < 0; ++j)
+                if (!std::isfinite(base[k * pixels + i + j]))
+                    index = k * pixels + i + j;
         throw argument_error("argument '" + std::string(name) + "' has a NaN or Inf value at flat index " +
-                             std::to_string(index) + "; expected finite values");
+                             std::to_string(offset + index) + "; expected finite values");
     }
 };
 

@@ -1,0 +1,168 @@
+// The inference post-processing at the paper's resolution: 3 semantic + 2 geometric logit maps of
+// 512×512 (float) → P, variance, C, T, single-threaded. Rows: the generic algorithm on every
+// backend (the same source), a hand-written LibTorch eager baseline, and the fused two-pass host
+// loop. At the end the program prints the speed-up of the fused pass over LibTorch eager,
+// measured in this run (results: docs/performance.md, "Inference post-processing").
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <vita/backend/eigen.hpp>
+#include <vita/backend/xtensor.hpp>
+#include <vita/pipeline/postprocess.hpp>
+#ifdef VITA_WITH_TORCH
+#include <ATen/Parallel.h>
+#include <vita/backend/torch.hpp>
+#endif
+
+namespace {
+
+constexpr std::int64_t K = 3, H = 512, W = 512;
+
+std::vector<float> uniform_logits(std::int64_t n, unsigned seed)
+{
+    std::mt19937 g(seed);
+    std::uniform_real_distribution<float> d(-6.f, 6.f);
+    std::vector<float> v(static_cast<std::size_t>(n));
+    for (auto& x : v)
+        x = d(g);
+    return v;
+}
+
+/// The benchmark's inputs: logits uniform in [−6, 6], generated once.
+struct logits
+{
+    std::vector<float> semantic = uniform_logits(K * H * W, 1);
+    std::vector<float> geometric = uniform_logits(2 * H * W, 2);
+};
+
+const logits& inputs()
+{
+    static const logits in;
+    return in;
+}
+
+const vita::pipeline::postprocess<> post{};  // the paper's configuration
+
+// Zero-copy views of the shared inputs, one per backend.
+struct eigen_view
+{
+    static auto view(const std::vector<float>& v, std::int64_t c)
+    {
+        return vita::backend::eigen::view(v.data(), std::array<Eigen::Index, 3>{c, H, W});
+    }
+};
+struct xtensor_view
+{
+    static auto view(const std::vector<float>& v, std::int64_t c) { return vita::backend::xtensor::view(v.data(), {c, H, W}); }
+};
+#ifdef VITA_WITH_TORCH
+struct torch_view
+{
+    static auto view(const std::vector<float>& v, std::int64_t c) { return vita::backend::torch::view(v.data(), {c, H, W}); }
+};
+#endif
+
+template <class View>
+void generic(benchmark::State& state)
+{
+    const auto sem = View::view(inputs().semantic, K);
+    const auto geo = View::view(inputs().geometric, 2);
+    for (auto _ : state) {
+        auto out = post(sem, geo);
+        benchmark::DoNotOptimize(out);
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * H * W);
+}
+
+/// The fused pass allocating its four output maps at every call, as the generic rows do.
+void fused(benchmark::State& state)
+{
+    for (auto _ : state) {
+        auto out = post.fused(inputs().semantic.data(), inputs().geometric.data(), {K, H, W});
+        benchmark::DoNotOptimize(out.traversability.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * H * W);
+}
+
+/// The fused pass recycling the previous frame's maps: what a video loop does.
+void fused_reuse(benchmark::State& state)
+{
+    vita::pipeline::postprocess_result<std::vector<float>> out;
+    for (auto _ : state) {
+        out = post.fused(inputs().semantic.data(), inputs().geometric.data(), {K, H, W}, std::move(out));
+        benchmark::DoNotOptimize(out.traversability.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * H * W);
+}
+
+#ifdef VITA_WITH_TORCH
+/// What a LibTorch user writes by hand: the same formulas as eager ATen calls.
+void torch_eager(benchmark::State& state)
+{
+    const auto sem = torch_view::view(inputs().semantic, K);
+    const auto geo = torch_view::view(inputs().geometric, 2);
+    for (auto _ : state) {
+        const auto p = sem.sigmoid();
+        const auto mean = p.mean(0);
+        const auto var = (p - mean).square().mean(0);
+        const auto c = 1 - 0.7 * var / (var.max() + 1e-6);
+        const auto r = geo.sigmoid();
+        auto t = c * mean * (1 - (r[0] + r[1]) / 2);
+        benchmark::DoNotOptimize(t.data_ptr<float>());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * H * W);
+}
+#endif
+
+BENCHMARK_TEMPLATE(generic, eigen_view)->Name("postprocess/generic/eigen")->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(generic, xtensor_view)->Name("postprocess/generic/xtensor")->Unit(benchmark::kMillisecond);
+#ifdef VITA_WITH_TORCH
+BENCHMARK_TEMPLATE(generic, torch_view)->Name("postprocess/generic/torch")->Unit(benchmark::kMillisecond);
+BENCHMARK(torch_eager)->Name("postprocess/torch_eager")->Unit(benchmark::kMillisecond);
+#endif
+BENCHMARK(fused)->Name("postprocess/fused/host")->Unit(benchmark::kMillisecond);
+BENCHMARK(fused_reuse)->Name("postprocess/fused/host_reused_buffers")->Unit(benchmark::kMillisecond);
+
+/// The console output, plus each run's mean real time per iteration for the ratios.
+class recording_reporter : public benchmark::ConsoleReporter
+{
+public:
+    void ReportRuns(const std::vector<Run>& runs) override
+    {
+        for (const auto& r : runs)
+            if (!r.error_occurred && r.run_type == Run::RT_Iteration)
+                seconds[r.benchmark_name()] = r.real_accumulated_time / static_cast<double>(r.iterations);
+        ConsoleReporter::ReportRuns(runs);
+    }
+    std::map<std::string, double> seconds;
+};
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+#ifdef VITA_WITH_TORCH
+    at::set_num_threads(1);  // single thread: the fused loop is single-threaded too
+#endif
+    benchmark::Initialize(&argc, argv);
+    recording_reporter reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+    const auto& s = reporter.seconds;
+    for (const char* fast : {"postprocess/fused/host", "postprocess/fused/host_reused_buffers"})
+        for (const char* baseline : {"postprocess/torch_eager", "postprocess/generic/torch", "postprocess/generic/eigen",
+                                     "postprocess/generic/xtensor"})
+            if (const auto f = s.find(fast), b = s.find(baseline); f != s.end() && b != s.end())
+                std::printf("speed-up of %-38s over %-28s %6.1fx\n", fast, baseline, b->second / f->second);
+    benchmark::Shutdown();
+    return 0;
+}
