@@ -1,7 +1,9 @@
 // `vita synth`: writes a dataset of the procedural off-road world (include/vita/synth/) with
 // per-split folders, a JSON manifest of every generator parameter, the class table and a
 // contact sheet. Scenes are generated in parallel; the output is the same for any thread count.
+#include <cmath>
 #include <exception>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -19,6 +21,7 @@
 #include "parallel.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
+#include "synth_evaluate.hpp"
 #include "synth_io.hpp"
 
 namespace {
@@ -35,6 +38,7 @@ struct synth_args
     std::vector<double> fractions{0.6, 0.1, 0.1, 0.2};
     std::size_t sheet_scenes = 6;
     unsigned threads = 0;
+    bool evaluate = false;
 };
 
 std::vector<synth::biome> parse_biomes(const std::vector<std::string>& names)
@@ -133,6 +137,72 @@ void write_json(const std::string& path, const json& j)
         throw vita::io_error("cannot write '" + path + "'");
 }
 
+/// Mean over the finite values of `v`, or NaN.
+double finite_mean(const std::vector<double>& v)
+{
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (double x : v)
+        if (std::isfinite(x)) {
+            sum += x;
+            ++n;
+        }
+    return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+json agreement_json(const synth::risk_agreement& r)
+{
+    auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+    return {{"spearman", num(r.spearman)}, {"iou", num(r.iou)}, {"unsafe_fraction", r.unsafe_fraction}, {"pixels", r.pixels}};
+}
+
+/// Prints the per-split means of the pseudo-label agreement, writes evaluation.json and the figure.
+void report_evaluation(const std::string& out, const std::vector<synth::split_plan>& plan,
+                       const std::vector<vita::app::scene_evaluation>& evaluations, const std::map<std::size_t, synth::sample>& sheet,
+                       const std::map<std::size_t, vita::app::geometry_maps>& geometry)
+{
+    std::printf("\nGeometric pseudo-labels (vita::geometry, paper Sec. III-D) on the teacher depth vs the true geometry\n"
+                "(Spearman rho of risk vs truth; IoU of the top-risk pixels with the truly unsafe ones at the same rate)\n\n"
+                "%-18s %6s %10s %10s %10s %10s\n", "split", "scenes", "slope rho", "slope IoU", "elev rho", "elev IoU");
+    json per_split = json::object(), scenes = json::array();
+    auto row = [&](const std::string& name, const std::vector<const vita::app::scene_evaluation*>& rows) {
+        std::vector<double> sr, si, er, ei;
+        for (const auto* e : rows) {
+            sr.push_back(e->slope.spearman);
+            si.push_back(e->slope.iou);
+            er.push_back(e->elevation.spearman);
+            ei.push_back(e->elevation.iou);
+        }
+        const double m[4] = {finite_mean(sr), finite_mean(si), finite_mean(er), finite_mean(ei)};
+        std::printf("%-18s %6zu %10.3f %10.3f %10.3f %10.3f\n", name.c_str(), rows.size(), m[0], m[1], m[2], m[3]);
+        auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+        per_split[name] = {{"scenes", rows.size()}, {"slope_spearman", num(m[0])}, {"slope_iou", num(m[1])},
+                           {"elevation_spearman", num(m[2])}, {"elevation_iou", num(m[3])}};
+    };
+    std::vector<const vita::app::scene_evaluation*> all;
+    std::size_t k = 0;
+    for (const auto& p : plan) {
+        std::vector<const vita::app::scene_evaluation*> rows;
+        for (std::size_t j = 0; j < p.scenes.size(); ++j, ++k) {
+            rows.push_back(&evaluations[k]);
+            all.push_back(&evaluations[k]);
+            scenes.push_back({{"id", p.scenes[j].id()}, {"split", p.name}, {"slope", agreement_json(evaluations[k].slope)},
+                              {"elevation", agreement_json(evaluations[k].elevation)}});
+        }
+        row(p.name, rows);
+    }
+    row("all", all);
+    write_json(out + "/evaluation.json", {{"method", "vita::geometry::paper_pseudo_labeler on the teacher's relative inverse depth, "
+                                                     "ground plane over the class remapping's traversable pixels"},
+                                          {"splits", per_split}, {"scenes", scenes}});
+    std::vector<std::pair<const synth::sample*, const vita::app::geometry_maps*>> figure;
+    for (const auto& [index, s] : sheet)
+        figure.push_back({&s, &geometry.at(index)});
+    if (!figure.empty())
+        vita::cv::write_image(out + "/figure_geometry.png", vita::app::geometry_figure(figure));
+    std::printf("\nwritten: %s/evaluation.json, %s/figure_geometry.png\n", out.c_str(), out.c_str());
+}
+
 void run_synth(synth_args& a)
 {
     auto& d = a.dataset;
@@ -159,7 +229,9 @@ void run_synth(synth_args& a)
         on_sheet.erase(std::prev(on_sheet.end()));
 
     std::vector<synth::scene_record> records(tickets.size());
+    std::vector<vita::app::scene_evaluation> evaluations(tickets.size());
     std::map<std::size_t, synth::sample> sheet;
+    std::map<std::size_t, vita::app::geometry_maps> sheet_geometry;
     std::mutex sheet_mutex;
     std::exception_ptr failure;
     std::mutex failure_mutex;
@@ -170,9 +242,15 @@ void run_synth(synth_args& a)
             synth::sample s = synth::make_sample(d, tickets[i]);
             synth::write_sample(s, a.out + "/" + tickets[i].split, d.annotators, writer);
             records[i] = s.record;
+            vita::app::geometry_maps maps;
+            if (a.evaluate) {
+                maps = vita::app::pseudo_geometry(s);
+                evaluations[i] = vita::app::evaluate(s, maps, d.evaluation);
+            }
             if (on_sheet.count(tickets[i].index)) {
                 std::lock_guard<std::mutex> lock(sheet_mutex);
                 sheet.emplace(tickets[i].index, std::move(s));
+                sheet_geometry.emplace(tickets[i].index, std::move(maps));
             }
         } catch (...) {
             std::lock_guard<std::mutex> lock(failure_mutex);
@@ -208,6 +286,8 @@ void run_synth(synth_args& a)
                {{"generator", "vita synth"}, {"version", vita::version_string}, {"options", options_json(a)},
                 {"splits", splits}, {"layout", layout}, {"binary_label_values", {{"negative", 0}, {"positive", 255}}},
                 {"class_table", "classes.json"}, {"classes", class_table_json()["classes"]}, {"scenes", scenes}});
+    if (a.evaluate)
+        report_evaluation(a.out, plan, evaluations, sheet, sheet_geometry);
     std::printf("vita synth: %zu scenes of %dx%d in %zu splits written to %s (%.1f s, %.1f scenes/s)\n", tickets.size(),
                 d.size, d.size, plan.size(), a.out.c_str(), bar.elapsed_seconds(), tickets.size() / bar.elapsed_seconds());
 }
@@ -244,6 +324,9 @@ void add_synth(CLI::App& parent)
                     "Evaluation label: highest traversable height above the local ground (m)");
     cmd->add_option("--contact-sheet", args->sheet_scenes, "Scenes on the contact sheet (the first of each split first)");
     cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)");
+    cmd->add_flag("--evaluate", args->evaluate,
+                  "Also compute the geometric pseudo-labels (vita::geometry) on every teacher depth map, print how well "
+                  "they recover the true slope and elevation, and write evaluation.json and figure_geometry.png");
     cmd->callback([args] { run_synth(*args); });
 }
 
