@@ -75,7 +75,7 @@ TEST_CASE("analytic loss gradients match central finite differences", "[loss][gr
     const auto y = labels(2, 3, 4, 52);
     check_against_finite_differences(vita::loss::bce{}, x, y, 1e-7);
     for (double gamma : {0.0, 0.3, 2.0})
-        check_against_finite_differences(vita::loss::focal{{}, 0.3, gamma}, x, y, 1e-7);
+        check_against_finite_differences(vita::loss::focal{0.3, gamma}, x, y, 1e-7);
     check_against_finite_differences(vita::loss::tversky{3.0, 0.3}, x, y, 1e-7);
     check_against_finite_differences(vita::loss::tversky{0.5, 0.5}, x, y, 1e-7);
 
@@ -83,7 +83,7 @@ TEST_CASE("analytic loss gradients match central finite differences", "[loss][gr
     tensor3 g(2, 3, 4);
     const auto gv = vita::test::uniform<double>(g.size(), 0, 1, 54);
     std::copy(gv.begin(), gv.end(), g.data());
-    check_against_finite_differences(vita::loss::smooth_l1{{}, 0.3}, p, g, 1e-7);
+    check_against_finite_differences(vita::loss::smooth_l1{0.3}, p, g, 1e-7);
     check_against_finite_differences(vita::loss::ssi_depth{}, p, g, 1e-6);
 }
 
@@ -136,11 +136,11 @@ TEST_CASE("analytic gradients equal LibTorch autograd through the same generic c
         REQUIRE(torch::allclose(analytic, x.grad(), 1e-10, 1e-12));
     };
     check(vita::loss::bce{});
-    check(vita::loss::focal{{}, 0.25, 2.0});
-    check(vita::loss::focal{{}, 0.5, 0.5});
+    check(vita::loss::focal{0.25, 2.0});
+    check(vita::loss::focal{0.5, 0.5});
     check(vita::loss::tversky{3.0, 0.3});
     check(vita::loss::ssi_depth{});
-    check(vita::loss::smooth_l1{{}, 0.5});
+    check(vita::loss::smooth_l1{0.5});
 
     // PDT: autograd of the scalar vs the analytic gradient
     x.grad().zero_();
@@ -153,7 +153,7 @@ TEST_CASE("the focal loss' autograd is finite on confidently correct float pixel
 {
     auto x = torch::tensor({30.0f, -30.0f, 100.0f, -100.0f}).reshape({1, 1, 2, 2}).set_requires_grad(true);
     auto y = torch::tensor({1.0f, 0.0f, 1.0f, 0.0f}).reshape({1, 2, 2});
-    vita::loss::focal{{}, 0.25, 0.5}(x, y).backward();
+    vita::loss::focal{0.25, 0.5}(x, y).backward();
     REQUIRE(torch::isfinite(x.grad()).all().item<bool>());
 }
 #endif

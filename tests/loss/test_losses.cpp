@@ -54,7 +54,7 @@ TEMPLATE_LIST_TEST_CASE("pixel losses match the reference on every backend", "[l
     require_all_close(host(vita::loss::bce{}.per_image(x, y)), ref::per_image_mean(d, xd, yd, ref::bce), tol, "bce");
     for (double alpha : {-1.0, 0.25, 0.8})
         for (double gamma : {0.0, 0.5, 2.0}) {
-            const vita::loss::focal f{{}, alpha, gamma};
+            const vita::loss::focal f{alpha, gamma};
             require_all_close(host(f.per_image(x, y)),
                               ref::per_image_mean(d, xd, yd, [&](double a, double b) { return ref::focal(a, b, alpha, gamma); }),
                               tol, "focal");
@@ -78,7 +78,7 @@ TEMPLATE_LIST_TEST_CASE("Smooth-L1 and the SSI depth loss match the reference", 
             const double e = std::abs(a - b);
             return beta > 0 && e < beta ? 0.5 * e * e / beta : e - 0.5 * beta;
         });
-        require_all_close(host(vita::loss::smooth_l1{{}, beta}.per_image(p, g)), expect, tol, "smooth_l1");
+        require_all_close(host(vita::loss::smooth_l1{beta}.per_image(p, g)), expect, tol, "smooth_l1");
     }
     // float: the normal-equation reference itself loses digits; the centred form is the accurate one
     require_all_close(host(vita::loss::ssi_depth{}.per_image(p, g)), ref::ssi(d, as_double(pv), as_double(gv)),
@@ -117,7 +117,7 @@ TEMPLATE_LIST_TEST_CASE("losses and gradients stay finite at logits of ±100", "
     const auto y = TestType::template make<3>(yv, {1, 2, 4});
     using B = vita::backend_for_t<decltype(x)>;
     for (double gamma : {0.0, 0.2, 0.5, 2.0}) {
-        auto r = vita::loss::focal{{}, 0.25, gamma}.value_and_grad(x, y);
+        auto r = vita::loss::focal{0.25, gamma}.value_and_grad(x, y);
         REQUIRE(B::all_finite(r.value));
         REQUIRE(B::all_finite(r.grad));
     }
@@ -195,8 +195,8 @@ TEMPLATE_LIST_TEST_CASE("losses reject bad input with messages naming the argume
                         Catch::Contains("'target'") && Catch::Contains("(1, 4, 3)") && Catch::Contains("(1, 3, 4)"));
     REQUIRE_THROWS_WITH(vita::loss::focal{}.per_image(x, y_bad_value), Catch::Contains("'target'"));
     REQUIRE_THROWS_WITH(vita::loss::tversky{}.per_image(x_nan, y), Catch::Contains("'logits'") && Catch::Contains("NaN"));
-    REQUIRE_THROWS_WITH((vita::loss::focal{{}, 0.25, -1.0}.per_image(x, y)), Catch::Contains("'gamma'"));
+    REQUIRE_THROWS_WITH((vita::loss::focal{0.25, -1.0}.per_image(x, y)), Catch::Contains("'gamma'"));
     REQUIRE_THROWS_WITH((vita::loss::tversky{-1.0, 0.5}.per_image(x, y)), Catch::Contains("'alpha_fp'"));
-    REQUIRE_THROWS_WITH((vita::loss::smooth_l1{{}, -0.1}.per_image(x, y)), Catch::Contains("'beta'"));
+    REQUIRE_THROWS_WITH((vita::loss::smooth_l1{-0.1}.per_image(x, y)), Catch::Contains("'beta'"));
     REQUIRE_THROWS_AS(vita::loss::ssi_depth{}.per_image(x_nan, y), vita::argument_error);
 }

@@ -35,13 +35,13 @@ TEMPLATE_LIST_TEST_CASE("WTA, relaxed WTA and aMCL at their limits", "[strategy]
     const double tol = std::is_same_v<T, float> ? 1e-5 : 1e-10;
     REQUIRE(B::item(vita::strategy::wta{}(l)) == Approx(min_mean).epsilon(tol));
     REQUIRE(B::item(vita::strategy::independent{}(l)) == Approx(mean).epsilon(tol));
-    REQUIRE(B::item(vita::strategy::relaxed_wta{{}, 0.0}(l)) == Approx(min_mean).epsilon(tol));
-    REQUIRE(B::item(vita::strategy::relaxed_wta{{}, 2.0 / 3}(l)) == Approx(mean / 3).epsilon(tol));
-    REQUIRE(B::item(vita::strategy::amcl{{}, 1e-4}(l)) == Approx(min_mean).epsilon(1e-4));
-    REQUIRE(B::item(vita::strategy::amcl{{}, 1e6}(l)) == Approx(mean / 3).epsilon(1e-4));
-    REQUIRE(B::item(vita::strategy::amcl{{}, 0.5, 1.0}(l)) == Approx(min_mean).epsilon(tol));  // below wta_below
+    REQUIRE(B::item(vita::strategy::relaxed_wta{0.0}(l)) == Approx(min_mean).epsilon(tol));
+    REQUIRE(B::item(vita::strategy::relaxed_wta{2.0 / 3}(l)) == Approx(mean / 3).epsilon(tol));
+    REQUIRE(B::item(vita::strategy::amcl{1e-4}(l)) == Approx(min_mean).epsilon(1e-4));
+    REQUIRE(B::item(vita::strategy::amcl{1e6}(l)) == Approx(mean / 3).epsilon(1e-4));
+    REQUIRE(B::item(vita::strategy::amcl{0.5, 1.0}(l)) == Approx(min_mean).epsilon(tol));  // below wta_below
     // the weights of a soft strategy sum to one per image
-    for (double s : host(B::sum(vita::strategy::amcl{{}, 0.3}.weights(l), 1)))
+    for (double s : host(B::sum(vita::strategy::amcl{0.3}.weights(l), 1)))
         REQUIRE(s == Approx(1.0).epsilon(tol));
 }
 
@@ -96,8 +96,8 @@ TEMPLATE_LIST_TEST_CASE("strategies reject bad losses and parameters", "[strateg
     const auto ln = TestType::template make<2>(nan, {1, 2});
     REQUIRE_THROWS_WITH(vita::strategy::wta{}(l1), Catch::Contains("'per_hypothesis'") && Catch::Contains("(B, K)"));
     REQUIRE_THROWS_WITH(vita::strategy::amcl{}(ln), Catch::Contains("NaN"));
-    REQUIRE_THROWS_WITH((vita::strategy::amcl{{}, 0.0}(l)), Catch::Contains("'temperature'"));
-    REQUIRE_THROWS_WITH((vita::strategy::relaxed_wta{{}, 1.5}(l)), Catch::Contains("'epsilon'"));
+    REQUIRE_THROWS_WITH((vita::strategy::amcl{0.0}(l)), Catch::Contains("'temperature'"));
+    REQUIRE_THROWS_WITH((vita::strategy::relaxed_wta{1.5}(l)), Catch::Contains("'epsilon'"));
     const auto x = TestType::template make<4>(std::vector<T>(2 * 4, T(0)), {1, 2, 2, 2});
     const auto y = TestType::template make<3>(std::vector<T>(4, T(1)), {1, 2, 2});
     REQUIRE_THROWS_WITH(vita::strategy::pdt{}(x, y), Catch::Contains("3 perspectives"));

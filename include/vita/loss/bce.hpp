@@ -21,7 +21,7 @@ namespace vita::loss {
 /// auto per_image = vita::loss::bce{}.per_image(logits, target);          // (B, K)
 /// auto [value, grad] = vita::loss::bce{}.value_and_grad(logits, target);
 /// @endcode
-struct bce : pixel_loss<bce, binary_target>
+struct bce_formula
 {
     void check() const {}
 
@@ -41,5 +41,8 @@ struct bce : pixel_loss<bce, binary_target>
         return B::sub(B::sigmoid(x), y);
     }
 };
+
+/// The user-facing loss (see bce_formula for the formula and parameters).
+using bce = pixel_loss<bce_formula, binary_target>;
 
 }  // namespace vita::loss

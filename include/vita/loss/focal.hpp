@@ -39,7 +39,7 @@ namespace vita::loss {
 /// @inproceedings{focal, title = {Focal Loss for Dense Object Detection}, author = {Lin, T.-Y. and Goyal, P. and
 ///   Girshick, R. and He, K. and Doll{\'a}r, P.}, booktitle = {ICCV}, year = {2017}}
 /// @endcode
-struct focal : pixel_loss<focal, binary_target>
+struct focal_formula
 {
     double alpha = 0.25;  ///< positive-class weight in [0, 1]; < 0 disables balancing
     double gamma = 2.0;   ///< focusing exponent, >= 0
@@ -91,5 +91,8 @@ private:
         return alpha < 0 ? B::full_like(y, 1.0) : B::add(B::mul(y, 2.0 * alpha - 1.0), 1.0 - alpha);
     }
 };
+
+/// The user-facing loss (see focal_formula for the formula and parameters).
+using focal = pixel_loss<focal_formula, binary_target>;
 
 }  // namespace vita::loss

@@ -25,7 +25,7 @@ namespace vita::loss {
 /// @code
 /// auto l = vita::loss::smooth_l1{/*beta=*/0.1}.per_image(risk, pseudo_risk);  // (B, K)
 /// @endcode
-struct smooth_l1 : pixel_loss<smooth_l1, real_target>
+struct smooth_l1_formula
 {
     double beta = 1.0;  ///< transition point, >= 0
 
@@ -52,5 +52,8 @@ struct smooth_l1 : pixel_loss<smooth_l1, real_target>
         return B::where(B::greater(B::sub(beta, B::abs(d)), 0.0), B::div(d, beta), B::sign(d));
     }
 };
+
+/// The user-facing loss (see smooth_l1_formula for the formula and parameters).
+using smooth_l1 = pixel_loss<smooth_l1_formula, real_target>;
 
 }  // namespace vita::loss

@@ -6,6 +6,7 @@
 
 #include <vita/backend/backend.hpp>
 #include <vita/core/check.hpp>
+#include <vita/loss/interface.hpp>
 #include <vita/loss/reduction.hpp>
 
 namespace vita::loss {
@@ -42,36 +43,21 @@ namespace vita::loss {
 ///   Transfer}, author = {Ranftl, R. and Lasinger, K. and Hafner, D. and Schindler, K. and Koltun, V.},
 ///   journal = {IEEE TPAMI}, year = {2022}}
 /// @endcode
-struct ssi_depth
+struct ssi_depth_formula
 {
     double eps = 1e-6;  ///< prediction variance below which the scale is not identifiable, > 0
 
-    template <class P, class Y>
-    auto per_image(const P& pred, const Y& target) const
-    {
-        return fit(pred, prepare(pred, target, static_cast<const Y*>(nullptr))).value;
-    }
+    /// Implementation hooks of loss_interface.
     template <class P, class Y, class M>
-    auto per_image(const P& pred, const Y& target, const M& valid) const
+    auto per_image_impl(const P& pred, const Y& target, const M* valid) const
     {
-        return fit(pred, prepare(pred, target, &valid)).value;
+        return fit(pred, prepare(pred, target, valid)).value;
     }
 
-    template <class P, class Y>
-    auto value_and_grad(const P& pred, const Y& target) const
-    {
-        return with_grad(pred, prepare(pred, target, static_cast<const Y*>(nullptr)));
-    }
     template <class P, class Y, class M>
-    auto value_and_grad(const P& pred, const Y& target, const M& valid) const
+    auto value_and_grad_impl(const P& pred, const Y& target, const M* valid) const
     {
-        return with_grad(pred, prepare(pred, target, &valid));
-    }
-
-    template <class P, class Y>
-    auto operator()(const P& pred, const Y& target, reduction r = reduction::mean) const
-    {
-        return reduce(per_image(pred, target), r);
+        return with_grad(pred, prepare(pred, target, valid));
     }
 
     /// The per-image alignment: scale and shift, each of the prediction's shape without (H, W).
@@ -142,5 +128,8 @@ private:
         return value_and_grad_result<decltype(f.value), decltype(grad)>{std::move(f.value), std::move(grad)};
     }
 };
+
+/// The user-facing loss (see ssi_depth_formula for the formula and parameters).
+using ssi_depth = loss_interface<ssi_depth_formula>;
 
 }  // namespace vita::loss

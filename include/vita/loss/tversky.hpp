@@ -6,6 +6,7 @@
 
 #include <vita/backend/backend.hpp>
 #include <vita/core/check.hpp>
+#include <vita/loss/interface.hpp>
 #include <vita/loss/reduction.hpp>
 
 namespace vita::loss {
@@ -36,40 +37,36 @@ namespace vita::loss {
 /// @inproceedings{tversky, title = {Tversky Loss Function for Image Segmentation Using 3D Fully Convolutional
 ///   Deep Networks}, author = {Salehi, S. S. M. and Erdogmus, D. and Gholipour, A.}, booktitle = {MLMI}, year = {2017}}
 /// @endcode
-struct tversky
+struct tversky_formula
 {
     double alpha_fp = 0.5;  ///< weight of false positives, >= 0
     double alpha_fn = 0.5;  ///< weight of false negatives, >= 0
     double eps = 1e-6;      ///< smoothing of numerator and denominator, > 0
 
-    template <class L, class Y>
-    auto per_image(const L& logits, const Y& target) const
+    /// Implementation hooks of loss_interface.
+    template <class L, class Y, class M>
+    auto per_image_impl(const L& logits, const Y& target, const M* valid) const
     {
         check();
-        return compute(logits, detail::prepare_binary(logits, target, static_cast<const Y*>(nullptr))).value;
+        return compute(logits, detail::prepare_binary(logits, target, valid)).value;
     }
+
     template <class L, class Y, class M>
-    auto per_image(const L& logits, const Y& target, const M& valid) const
+    auto value_and_grad_impl(const L& logits, const Y& target, const M* valid) const
     {
+        using B = backend_for_t<L>;
         check();
-        return compute(logits, detail::prepare_binary(logits, target, &valid)).value;
-    }
-
-    template <class L, class Y>
-    auto value_and_grad(const L& logits, const Y& target) const
-    {
-        return with_grad(logits, target, static_cast<const Y*>(nullptr));
-    }
-    template <class L, class Y, class M>
-    auto value_and_grad(const L& logits, const Y& target, const M& valid) const
-    {
-        return with_grad(logits, target, &valid);
-    }
-
-    template <class L, class Y>
-    auto operator()(const L& logits, const Y& target, reduction r = reduction::mean) const
-    {
-        return reduce(per_image(logits, target), r);
+        const auto in = detail::prepare_binary(logits, target, valid);
+        auto r = compute(logits, in);
+        const auto n = B::expand_trailing(r.numerator, logits);
+        const auto d = B::expand_trailing(r.denominator, logits);
+        const auto& y = in.target;
+        // ∂D/∂p = y + α_FP (1 − y) − α_FN y on valid pixels
+        const auto dd = B::add(B::mul(y, 1.0 - alpha_fp - alpha_fn), alpha_fp);
+        const auto dl_dp = B::neg(B::div(B::sub(B::mul(y, d), B::mul(n, dd)), B::square(d)));
+        const auto s = B::sigmoid(logits);
+        auto grad = B::mul(B::mul(dl_dp, B::mul(s, B::sub(1.0, s))), in.valid);
+        return value_and_grad_result<decltype(r.value), decltype(grad)>{std::move(r.value), std::move(grad)};
     }
 
 private:
@@ -100,24 +97,9 @@ private:
         auto value = B::sub(1.0, B::div(num, den));
         return parts<decltype(value), decltype(num)>{std::move(value), std::move(num), std::move(den)};
     }
-
-    template <class L, class Y, class M>
-    auto with_grad(const L& logits, const Y& target, const M* valid) const
-    {
-        using B = backend_for_t<L>;
-        check();
-        const auto in = detail::prepare_binary(logits, target, valid);
-        auto r = compute(logits, in);
-        const auto n = B::expand_trailing(r.numerator, logits);
-        const auto d = B::expand_trailing(r.denominator, logits);
-        const auto y = in.target;
-        // ∂D/∂p = y + α_FP (1 − y) − α_FN y on valid pixels
-        const auto dd = B::add(B::mul(y, 1.0 - alpha_fp - alpha_fn), alpha_fp);
-        const auto dl_dp = B::neg(B::div(B::sub(B::mul(y, d), B::mul(n, dd)), B::square(d)));
-        const auto s = B::sigmoid(logits);
-        auto grad = B::mul(B::mul(dl_dp, B::mul(s, B::sub(1.0, s))), in.valid);
-        return value_and_grad_result<decltype(r.value), decltype(grad)>{std::move(r.value), std::move(grad)};
-    }
 };
+
+/// The user-facing loss (see tversky_formula for the formula and parameters).
+using tversky = loss_interface<tversky_formula>;
 
 }  // namespace vita::loss

@@ -33,7 +33,7 @@ namespace vita::strategy {
 ///   with Annealing}, author = {Perera, D. and Letzelter, V. and Mariotte, T. and Cort{\'e}s, A. and Chen, M. and
 ///   Essid, S. and Richard, G.}, booktitle = {NeurIPS}, year = {2024}}
 /// @endcode
-struct amcl : hypothesis_weighting<amcl>
+struct amcl_weights
 {
     double temperature = 1.0;  ///< T > 0
     double wta_below = 0.0;    ///< use hard WTA weights when T < wta_below
@@ -51,5 +51,8 @@ struct amcl : hypothesis_weighting<amcl>
         return B::eval(B::div(e, B::expand(B::sum(e, 1), 1, per_hypothesis)));
     }
 };
+
+/// The user-facing strategy (see amcl_weights for the formula and parameters).
+using amcl = hypothesis_weighting<amcl_weights>;
 
 }  // namespace vita::strategy

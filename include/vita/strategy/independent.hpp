@@ -16,7 +16,7 @@ namespace vita::strategy {
 /// @code
 /// auto total = vita::strategy::independent{}(per_hypothesis_losses);
 /// @endcode
-struct independent : hypothesis_weighting<independent>
+struct independent_weights
 {
     template <class X>
     auto weights(const X& per_hypothesis) const
@@ -24,5 +24,8 @@ struct independent : hypothesis_weighting<independent>
         return backend_for_t<X>::full_like(per_hypothesis, 1.0);
     }
 };
+
+/// The user-facing strategy (see independent_weights for the formula and parameters).
+using independent = hypothesis_weighting<independent_weights>;
 
 }  // namespace vita::strategy

@@ -106,8 +106,8 @@ struct pdt
     }
 
 private:
-    loss::focal focal_of(const perspective& p) const { return {{}, p.focal_alpha, p.focal_gamma}; }
-    loss::tversky tversky_of(const perspective& p) const { return {p.alpha_fp, p.alpha_fn, tversky_eps}; }
+    loss::focal focal_of(const perspective& p) const { return loss::focal{p.focal_alpha, p.focal_gamma}; }
+    loss::tversky tversky_of(const perspective& p) const { return loss::tversky{p.alpha_fp, p.alpha_fn, tversky_eps}; }
 
     template <class L>
     void check(const L& logits) const

@@ -24,7 +24,7 @@ namespace vita::strategy {
 ///   Hypotheses}, author = {Rupprecht, C. and Laina, I. and DiPietro, R. and Baust, M. and Tombari, F. and
 ///   Navab, N. and Hager, G. D.}, booktitle = {ICCV}, year = {2017}}
 /// @endcode
-struct relaxed_wta : hypothesis_weighting<relaxed_wta>
+struct relaxed_wta_weights
 {
     double epsilon = 0.05;  ///< weight moved from the winner to the others, in [0, 1]
 
@@ -39,5 +39,8 @@ struct relaxed_wta : hypothesis_weighting<relaxed_wta>
         return B::add(B::mul(B::one_hot_argmin(per_hypothesis, 1), 1.0 - epsilon - others), others);
     }
 };
+
+/// The user-facing strategy (see relaxed_wta_weights for the formula and parameters).
+using relaxed_wta = hypothesis_weighting<relaxed_wta_weights>;
 
 }  // namespace vita::strategy

@@ -2,8 +2,10 @@
 /// @file
 /// The common form of the multi-hypothesis strategies that weight K per-hypothesis losses:
 /// \f[ \mathcal L = \frac1B\sum_b\sum_k \mathrm{sg}[w_{bk}]\,L_{bk}, \f]
-/// with sg the stop-gradient. A strategy `S` derives from `hypothesis_weighting<S>` and defines
-/// `weights(L)` for L of shape (B, K); this base adds the call operator, the shape checks and
+/// with sg the stop-gradient. A strategy is `hypothesis_weighting<Weights>`, where `Weights` is an
+/// aggregate of the strategy's parameters that defines `weights(L)` for L of shape (B, K);
+/// `hypothesis_weighting` derives from it (so parameters initialise by brace elision,
+/// `vita::strategy::amcl{0.5}`) and adds the call operator, the shape checks and
 /// `value_and_grad(loss, logits, target[, valid])`, which trains outside autograd: it returns the
 /// scalar and \f$\partial\mathcal L/\partial M_{bkhw} = w_{bk}/B\cdot\partial L_{bk}/\partial M_{bkhw}\f$.
 
@@ -39,8 +41,8 @@ auto combine(const W& w, const X& per_hypothesis)
 
 }  // namespace detail
 
-template <class Derived>
-struct hypothesis_weighting
+template <class Weights>
+struct hypothesis_weighting : Weights
 {
     /// The training scalar for per-image, per-hypothesis losses of shape (B, K).
     template <class X>
@@ -48,7 +50,7 @@ struct hypothesis_weighting
     {
         using B = backend_for_t<X>;
         detail::check_losses(per_hypothesis);
-        return detail::combine(B::stop_gradient(self().weights(per_hypothesis)), per_hypothesis);
+        return detail::combine(B::stop_gradient(this->weights(per_hypothesis)), per_hypothesis);
     }
 
     /// The training scalar and its gradient with respect to the logits, for any loss with
@@ -65,14 +67,12 @@ struct hypothesis_weighting
     }
 
 private:
-    const Derived& self() const { return static_cast<const Derived&>(*this); }
-
     template <class R, class L>
     auto finish(R r, const L& logits) const
     {
         using B = backend_for_t<L>;
         detail::check_losses(r.value);
-        const auto w = B::stop_gradient(self().weights(r.value));
+        const auto w = B::stop_gradient(this->weights(r.value));
         auto value = detail::combine(w, r.value);
         const double batch = static_cast<double>(B::shape(r.value)[0]);
         auto grad = B::mul(B::expand_trailing(B::div(w, batch), logits), r.grad);

@@ -23,7 +23,7 @@ namespace vita::strategy {
 /// @code
 /// auto total = vita::strategy::wta{}(per_hypothesis_losses);
 /// @endcode
-struct wta : hypothesis_weighting<wta>
+struct wta_weights
 {
     template <class X>
     auto weights(const X& per_hypothesis) const
@@ -31,6 +31,9 @@ struct wta : hypothesis_weighting<wta>
         return backend_for_t<X>::one_hot_argmin(per_hypothesis, 1);
     }
 };
+
+/// The user-facing strategy (see wta_weights for the formula and parameters).
+using wta = hypothesis_weighting<wta_weights>;
 
 /// Winner-takes-all per pixel: at every pixel only the hypothesis with the lowest pixel loss is trained.
 ///
