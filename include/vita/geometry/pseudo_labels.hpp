@@ -233,8 +233,8 @@ struct pseudo_labeler
     /// (the mask's element type is free; > 0.5 is traversable). Returns values of the depth's
     /// backend and element type (torch: its dtype and device; a torch tensor, whose element type
     /// is known only at run time, is computed in double). The computation runs on the host over
-    /// contiguous copies (`B::to_host`): one image is about a millisecond of fused loops, a
-    /// sequential stencil-and-reduction workload that gains nothing from a device round trip.
+    /// contiguous copies (`B::to_host`): a few passes of loops over one image, a stencil-and-
+    /// reduction workload that gains nothing from a device round trip (docs/performance.md).
     template <class Depth, class Mask, std::enable_if_t<has_backend_v<Depth> && has_backend_v<Mask>, int> = 0>
     auto operator()(const Depth& depth, const Mask& traversable) const
     {

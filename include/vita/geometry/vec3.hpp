@@ -4,8 +4,8 @@
 ///
 /// `vec3` (double) carries reductions and the ground plane: sums over a few hundred thousand
 /// pixels keep their precision whatever the element type of the depth map. The per-pixel pass
-/// runs in the map's own element type (`basic_vec3<float>` for float maps), branch-free, so
-/// that it vectorises.
+/// runs in the map's own element type (`basic_vec3<float>` for float maps): half the memory
+/// traffic, and single-precision square roots and divisions.
 
 #include <cmath>
 
