@@ -105,8 +105,9 @@ const std::optional<std::map<std::string, double>>& numpy_times()
         const std::string mask = (dir / "vita_bench_geometry_mask.npy").string();
         vita::io::write_npy(depth, s.depth.values.data(), {s.depth.rows, s.depth.cols});
         vita::io::write_npy(mask, s.ground.values.data(), {s.depth.rows, s.depth.cols});
-        const std::string cmd = "/usr/bin/python3 " VITA_SOURCE_DIR "/bench/bench_geometry.py " + depth + " " + mask +
-                                " 20 2>/dev/null";
+        // one core, as the vita rows: no BLAS threads behind NumPy's SVD
+        const std::string cmd = "OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 /usr/bin/python3 " VITA_SOURCE_DIR
+                                "/bench/bench_geometry.py " + depth + " " + mask + " 20 2>/dev/null";
         FILE* pipe = popen(cmd.c_str(), "r");
         if (!pipe)
             return std::nullopt;

@@ -5,7 +5,8 @@ least-squares plane by SVD over the traversable points, beta = 3).
 
 Usage:
   bench_geometry.py DEPTH.npy MASK.npy REPEATS
-      prints "plane_fit_ms=...", "per_pixel_ms=...", "total_ms=..." (best of REPEATS)
+      prints "plane_fit_ms=...", "per_pixel_ms=..." (everything but the fit, as in bench_geometry.cpp)
+      and "total_ms=...", each the best of REPEATS
   bench_geometry.py make-folder DIR COUNT SIZE
       writes DIR/depth/<k>.npy (float32 depth) and DIR/labels/<k>.npy (uint8 ground mask) of COUNT
       analytic scenes (a pitched pinhole camera over flat ground with one box, moved per scene),
@@ -39,7 +40,7 @@ def pseudo_labels(depth, mask, beta=3.0):
 
     t0 = time.perf_counter()
     normal, offset = plane_fit(points[(mask > 0.5) & valid])
-    t1 = time.perf_counter()
+    fit = time.perf_counter() - t0
 
     gv, gu = np.gradient(d, s)
     n = np.stack([-gu, -gv, np.ones_like(d)], axis=-1)
@@ -49,8 +50,7 @@ def pseudo_labels(depth, mask, beta=3.0):
     elevation = 1.0 - np.exp(-beta * height)
     slope[~valid] = 0
     elevation[~valid] = 0
-    t2 = time.perf_counter()
-    return slope, elevation, valid, t1 - t0, t2 - t1
+    return slope, elevation, valid, fit
 
 
 def render(size, k):
@@ -95,9 +95,9 @@ def main():
     best = [float("inf")] * 3
     for _ in range(repeats):
         start = time.perf_counter()
-        _, _, _, fit, per_pixel = pseudo_labels(depth, mask)
+        _, _, _, fit = pseudo_labels(depth, mask)
         total = time.perf_counter() - start
-        best = [min(a, b) for a, b in zip(best, (fit, per_pixel, total))]
+        best = [min(a, b) for a, b in zip(best, (fit, total - fit, total))]
     print(f"plane_fit_ms={best[0] * 1e3:.4f}")
     print(f"per_pixel_ms={best[1] * 1e3:.4f}")
     print(f"total_ms={best[2] * 1e3:.4f}")
