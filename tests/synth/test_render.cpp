@@ -234,3 +234,29 @@ TEST_CASE("Bad scene options are rejected with vita::argument_error naming them"
     r.step_pixels = 0.0;
     CHECK_THROWS_WITH(render(generate_scene(1, small()), r), Catch::Contains("render.step_pixels"));
 }
+
+TEST_CASE("A seed renders the same bytes on every machine (golden hashes)", "[synth][render]")
+{
+    // FNV-1a over rgb, semantic and depth of 64² renders of seed 2026. The same values come out of
+    // GCC 12 at -O0/-O2/-O3, GCC with -mfma -ffp-contract=fast and Clang 14 (x86-64, glibc).
+    // A change here means the world changed: update the values only for an intended change.
+    const std::pair<biome, std::uint64_t> golden[] = {{biome::forest, 0xd15126fa059a822bull},
+                                                      {biome::dry_grassland, 0x98b0a15f9970c231ull},
+                                                      {biome::snow, 0x92ba9a683658db75ull},
+                                                      {biome::park, 0x89001316b04cb43cull}};
+    auto fnv = [](const void* p, std::size_t n, std::uint64_t h) {
+        const auto* b = static_cast<const unsigned char*>(p);
+        for (std::size_t i = 0; i < n; ++i)
+            h = (h ^ b[i]) * 0x100000001b3ull;
+        return h;
+    };
+    for (const auto& [b, expected] : golden) {
+        const frame f = render(generate_scene(2026, small(b, 64)));
+        std::uint64_t h = 0xcbf29ce484222325ull;
+        h = fnv(f.rgb.data(), f.rgb.size(), h);
+        h = fnv(f.semantic.data(), f.semantic.size(), h);
+        h = fnv(f.depth.data(), f.depth.size() * sizeof(float), h);
+        INFO("biome " << name_of(b));
+        CHECK(h == expected);
+    }
+}

@@ -43,6 +43,7 @@ inline void check(const pinhole& k)
 /// Square pixels, centred principal point and horizontal field of view `hfov_deg` in (0, 180).
 inline pinhole pinhole_from_fov(int width, int height, double hfov_deg)
 {
+    check(pinhole{1.0, 1.0, 0.0, 0.0, width, height});
     check_arg(hfov_deg > 0.0 && hfov_deg < 180.0, "hfov_deg", "is " + std::to_string(hfov_deg) + " but must be in (0, 180)");
     constexpr double deg = 3.14159265358979323846 / 180.0;
     const double f = 0.5 * width / std::tan(0.5 * hfov_deg * deg);

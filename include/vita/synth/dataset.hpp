@@ -28,12 +28,12 @@
 /// vita::synth::write_sample(s, "out/train", writer);   // writer: write_rgb / write_gray (e.g. OpenCV)
 /// @endcode
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <numeric>
 #include <string>
 #include <vector>
 

@@ -53,9 +53,7 @@ struct scene
 /// The scene of `seed`. Throws `vita::argument_error` naming the first invalid option.
 inline scene generate_scene(std::uint64_t seed, const scene_options& o)
 {
-    const pinhole k = o.intrinsics ? *o.intrinsics : (check(pinhole{1.0, 1.0, 0.0, 0.0, o.width, o.height}),
-                                                      pinhole_from_fov(o.width, o.height, o.hfov_deg));
-    check(k);
+    const pinhole k = o.intrinsics ? *o.intrinsics : pinhole_from_fov(o.width, o.height, o.hfov_deg);
     const random_stream root{seed};
     const biome_traits& traits = traits_of(o.biome);
     terrain land{root.fork(1).next(), o.terrain};
