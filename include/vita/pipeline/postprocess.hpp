@@ -74,8 +74,9 @@ inline void check_geometric(const shape_t& geometric, const shape_t& semantic, i
 /// - `operator()` runs on any backend (Eigen, xtensor, LibTorch with autograd, ...).
 /// - `fused` runs on contiguous row-major host memory (an Eigen `Tensor`/`TensorMap`'s `data()`, an
 ///   `xt::xarray`'s `data()`, a raw buffer) in two passes over the pixels: the first computes P and
-///   u and the per-image maximum, the second C and T. It calls the same policy objects on single
-///   pixels through the scalar backend, so it agrees with `operator()` to rounding.
+///   u and the per-image maximum, the second C and T. It calls the same policy objects on lanes
+///   of 64 bytes of pixels and, for the remainder, on single pixels through the scalar backend,
+///   so it agrees with `operator()` to rounding.
 ///
 /// @code
 /// vita::pipeline::postprocess<> post;                       // the paper's configuration
