@@ -95,7 +95,7 @@ nn::sam2::Sam2ImageModelOptions resolve_options(const sam2_run& run, const nn::c
 }
 
 /// Builds the model of `run` and loads its checkpoint strictly, leaving out the video-only tensors.
-nn::sam2::Sam2ImageModel load_model(const sam2_run& run)
+nn::sam2::Sam2ImageModel load_sam2(const sam2_run& run)
 {
     if (run.threads > 0)
         torch::set_num_threads(run.threads);
@@ -130,7 +130,7 @@ void write_tensor(const std::filesystem::path& path, const torch::Tensor& t)
 
 void encode(const sam2_run& run)
 {
-    auto model = load_model(run);
+    auto model = load_sam2(run);
     const auto image = read_color_image(run.image);
     const auto dir = output_folder(run.out);
     c10::InferenceMode inference;
@@ -201,7 +201,7 @@ void predict(const sam2_run& run, const predict_prompts& prompts)
         labels.push_back(static_cast<std::int64_t>(label));
     }
 
-    auto model = load_model(run);
+    auto model = load_sam2(run);
     const auto image = read_color_image(run.image);
     const nn::sam2::size_hw orig{image.rows, image.cols};
     const auto s = model->options.image_size();

@@ -7,6 +7,7 @@
 // their keyword arguments become options, and the video-only parts (memory attention, memory
 // encoder and the settings that only they read) are ignored.
 #include <cstdint>
+#include <cstdlib>
 #include <optional>
 #include <set>
 #include <string>
@@ -56,7 +57,7 @@ inline sam2::Sam2ImageModelOptions sam2_options_from_checkpoint(const nn::checkp
     std::set<std::int64_t> indices;
     for (const auto& key : tensors.keys())
         if (key.rfind(blocks, 0) == 0)
-            indices.insert(std::stoll(key.substr(blocks.size())));
+            indices.insert(std::strtoll(key.c_str() + blocks.size(), nullptr, 10));
     const auto embed_dim = pos_embed->size(1);
     const auto depth = static_cast<std::int64_t>(indices.size());
     const auto size = sam2::model_size_from_trunk(embed_dim, depth);

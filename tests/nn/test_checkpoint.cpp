@@ -2,6 +2,8 @@
 // see tests/data/checkpoint/README.md), vita's own writer, and every kind of bad file.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <torch/torch.h>
 
 #include <vita/nn/checkpoint/archive.hpp>
@@ -204,8 +206,14 @@ TEST_CASE("vita's writer round-trips every value kind and tensor type", "[nn][ch
     CHECK((sd["e"].sizes() == c10::IntArrayRef{0, 2}));
 
     ck::archive_reader zip{path};
-    CHECK(zip.has_record("version"));
-    CHECK(zip.has_record("byteorder"));
+    const auto records = zip.records();  // LibTorch 2 adds .data/ records of its own
+    const auto has = [&](const std::string& name) {
+        return std::find(records.begin(), records.end(), name) != records.end();
+    };
+    for (const char* name : {"data.pkl", "byteorder", "data/0", "data/5"})
+        CHECK(has(name));
+    CHECK_FALSE(has("data/6"));
+    CHECK((has("version") || has(".data/version")));
 }
 
 TEST_CASE("a file that is missing, not a zip archive or truncated is a named io_error",
