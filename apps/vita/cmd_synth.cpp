@@ -39,6 +39,7 @@ struct synth_args
     std::size_t sheet_scenes = 6;
     unsigned threads = 0;
     bool evaluate = false;
+    bool fractions_given = false;  ///< --split-fractions was passed
 };
 
 std::vector<synth::biome> parse_biomes(const std::vector<std::string>& names)
@@ -208,6 +209,8 @@ void run_synth(synth_args& a)
     auto& d = a.dataset;
     d.biomes = parse_biomes(a.biomes);
     d.cross_domain = parse_biomes(a.cross_domain);
+    if (!a.fractions_given && d.cross_domain.empty())
+        a.fractions = {0.8, 0.1, 0.1};
     vita::check_arg(a.fractions.size() == 3 || a.fractions.size() == 4, "split-fractions",
                     "has " + std::to_string(a.fractions.size()) + " values but expected train,val,test[,cross-domain]");
     d.fractions = {a.fractions[0], a.fractions[1], a.fractions[2], a.fractions.size() == 4 ? a.fractions[3] : 0.0};
@@ -307,9 +310,10 @@ void add_synth(CLI::App& parent)
         ->delimiter(',');
     cmd->add_option("--cross-domain", args->cross_domain, "Held-out biomes, one test-<biome> split each ('none' for no split)")
         ->delimiter(',');
-    cmd->add_option("--split-fractions", args->fractions,
-                    "Shares of train,val,test[,cross-domain]; each >= 0, summing to 1")
-        ->delimiter(',');
+    auto* fractions = cmd->add_option("--split-fractions", args->fractions,
+                                      "Shares of train,val,test[,cross-domain]; each >= 0, summing to 1 "
+                                      "(without cross-domain biomes the default is 0.8,0.1,0.1)")
+                          ->delimiter(',');
     cmd->add_option("--hfov", d.scene.hfov_deg, "Horizontal field of view of the camera (degrees)");
     cmd->add_option("--fog-probability", d.scene.appearance.fog_probability, "Chance of fog per scene");
     cmd->add_option("--low-light-probability", d.scene.appearance.low_light_probability,
@@ -327,7 +331,10 @@ void add_synth(CLI::App& parent)
     cmd->add_flag("--evaluate", args->evaluate,
                   "Also compute the geometric pseudo-labels (vita::geometry) on every teacher depth map, print how well "
                   "they recover the true slope and elevation, and write evaluation.json and figure_geometry.png");
-    cmd->callback([args] { run_synth(*args); });
+    cmd->callback([args, fractions] {
+        args->fractions_given = fractions->count() > 0;
+        run_synth(*args);
+    });
 }
 
 const vita::app::registrar reg{"synth", &add_synth};

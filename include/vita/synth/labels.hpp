@@ -76,7 +76,7 @@ inline void distance_transform_1d(const double* f, int n, double* d, int* v, dou
     z[1] = HUGE_VAL;
     for (int q = 1; q < n; ++q) {
         double s = meet(q, v[k]);
-        while (s <= z[k])
+        while (k > 0 && s <= z[k])  // z[0] = −∞ stops it too; the k > 0 makes that visible to the compiler
             s = meet(q, v[--k]);
         ++k;
         v[k] = q;
