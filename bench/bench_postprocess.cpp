@@ -133,15 +133,19 @@ BENCHMARK(torch_eager)->Name("postprocess/torch_eager")->Unit(benchmark::kMillis
 BENCHMARK(fused)->Name("postprocess/fused/host")->Unit(benchmark::kMillisecond);
 BENCHMARK(fused_reuse)->Name("postprocess/fused/host_reused_buffers")->Unit(benchmark::kMillisecond);
 
-/// The console output, plus each run's mean real time per iteration for the ratios.
+/// The console output, plus each benchmark's CPU time per iteration for the ratios (the median
+/// when repetitions are asked for). CPU time, because every row is single-threaded and the
+/// machine may be shared.
 class recording_reporter : public benchmark::ConsoleReporter
 {
 public:
     void ReportRuns(const std::vector<Run>& runs) override
     {
-        for (const auto& r : runs)
-            if (!r.error_occurred && r.run_type == Run::RT_Iteration)
-                seconds[r.benchmark_name()] = r.real_accumulated_time / static_cast<double>(r.iterations);
+        for (const auto& r : runs) {
+            const bool median = r.run_type == Run::RT_Aggregate && r.aggregate_name == "median";
+            if (!r.error_occurred && (median || (r.run_type == Run::RT_Iteration && r.repetitions <= 1)))
+                seconds[r.run_name.str()] = r.cpu_accumulated_time / static_cast<double>(r.iterations);
+        }
         ConsoleReporter::ReportRuns(runs);
     }
     std::map<std::string, double> seconds;
