@@ -2,7 +2,9 @@
 /// @file
 /// Elevation risk of one pixel (paper Sec. III-D, Eq. for \f$h_{uv}\f$ and \f$g^{\text{elev}}\f$).
 
-#include <cmath>
+#include <limits>
+
+#include <vita/geometry/branchless.hpp>
 
 namespace vita::geometry {
 
@@ -12,22 +14,15 @@ namespace vita::geometry {
 /// `beta` > 0, the paper's sensitivity β = 3. h is in the units of the points, which the median
 /// scale normalisation fixes (<vita/geometry/pseudo_labels.hpp>): for `pseudo_3d` the d-axis unit
 /// is the median inverse depth, for `pinhole` the length unit is 1/median(1/z). β = 3 gives
-/// g = 0.26 at h = 0.1, 0.78 at h = 0.5 and 0.95 at h = 1.
+/// g = 0.26 at h = 0.1, 0.78 at h = 0.5 and 0.95 at h = 1. Branch-free (<vita/geometry/branchless.hpp>).
 ///
 /// @code
 /// double g = vita::geometry::elevation_risk(plane.signed_distance(x), 3.0);
 /// @endcode
 template <class T>
-T elevation_risk(T signed_height, T beta)
+[[gnu::always_inline]] inline T elevation_risk(T signed_height, T beta)
 {
-    const T x = beta * signed_height;
-    if (!(x > T(0)))
-        return T(0);
-    // Ground pixels sit at h ≈ 0 up to rounding; there 1 − e^{−x} = x − x²/2 + x³/6 to within
-    // x⁴/24 < 5·10⁻¹⁴, which spares the library call for about half of all ground pixels.
-    if (x < T(1e-3))
-        return x * (T(1) - x * (T(0.5) - x * T(1.0 / 6)));
-    return -std::expm1(-x);
+    return detail::one_minus_exp_neg(beta * detail::clamp(signed_height, T(0), std::numeric_limits<T>::max()));
 }
 
 }  // namespace vita::geometry

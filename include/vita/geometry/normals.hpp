@@ -9,6 +9,7 @@
 ///     \qquad \mathbf n_{rc} = \frac{\mathbf t_u \times \mathbf t_v}{\|\mathbf t_u \times \mathbf t_v\|}. \f]
 /// For the pseudo-3D points (u', v', d) this is \f$\mathbf n \propto (-\partial d/\partial u', -\partial d/\partial v', 1)\f$.
 
+#include <vita/geometry/branchless.hpp>
 #include <vita/geometry/vec3.hpp>
 
 namespace vita::geometry {
@@ -31,6 +32,28 @@ enum class occlusion
     invalid,    ///< the pixel gets no normal and is reported invalid (excluded from supervision)
 };
 
+namespace detail {
+
+/// `central_differences` with its policy unpacked into loop-invariant values (r2 = edge_ratio²).
+template <class T>
+[[gnu::always_inline]] inline basic_vec3<T> tangent(const basic_vec3<T>& p0, const basic_vec3<T>& prev, bool has_prev,
+                                                    const basic_vec3<T>& next, bool has_next, T r2, bool detect,
+                                                    bool one_sided_border, bool invalid_edges)
+{
+    const basic_vec3<T> forward = next - p0, backward = p0 - prev;
+    const T f2 = squared_norm(forward), b2 = squared_norm(backward);
+    const bool both = has_prev & has_next;
+    const bool jump_forward = both & detect & (f2 > r2 * b2);  // the forward side spans a depth jump
+    const bool jump_backward = both & detect & (b2 > r2 * f2);
+    const bool central = both & !jump_forward & !jump_backward;
+    const bool ok = (has_prev | has_next) & (both | one_sided_border) & !((jump_forward | jump_backward) & invalid_edges);
+    const bool take_forward = ok & (central | (has_next & !has_prev) | jump_backward);
+    const bool take_backward = ok & (central | (has_prev & !has_next) | jump_forward);
+    return detail::blend(take_forward, forward, basic_vec3<T>{}) + detail::blend(take_backward, backward, basic_vec3<T>{});
+}
+
+}  // namespace detail
+
 /// The finite-difference stencil policy.
 ///
 /// @code
@@ -44,32 +67,17 @@ struct central_differences
     /// 2 separates planes (ratio 1 exactly, ≈ 1 under mild noise or curvature) from jumps.
     double edge_ratio = 2.0;
 
-    /// The tangent along one axis at `p0` from its neighbours `prev` and `next` (ignored where
-    /// `has_prev`/`has_next` is false). Where the policy gives the pixel no tangent it returns the
-    /// zero vector, so that the normal (a cross product with it) is zero and the pixel invalid.
+    /// The tangent along one axis at `p0` from its neighbours `prev` and `next` (pass any finite
+    /// point where `has_prev`/`has_next` is false). Where the policy gives the pixel no tangent it
+    /// returns the zero vector, so that the normal (a cross product with it) is zero and the pixel
+    /// invalid. Branch-free (<vita/geometry/branchless.hpp>), so that the per-pixel loop vectorises.
     template <class T>
-    basic_vec3<T> operator()(const basic_vec3<T>& p0, const basic_vec3<T>& prev, bool has_prev,
-                             const basic_vec3<T>& next, bool has_next) const
+    [[gnu::always_inline]] inline basic_vec3<T> operator()(const basic_vec3<T>& p0, const basic_vec3<T>& prev,
+                                                           bool has_prev, const basic_vec3<T>& next, bool has_next) const
     {
-        if (has_prev && has_next) {
-            if (at_edges == occlusion::keep)
-                return next - prev;
-            const basic_vec3<T> forward = next - p0, backward = p0 - prev;
-            const T f2 = squared_norm(forward), b2 = squared_norm(backward);
-            const T r2 = static_cast<T>(edge_ratio * edge_ratio);
-            if (f2 > r2 * b2)  // the forward side spans a depth jump
-                return at_edges == occlusion::one_sided ? backward : basic_vec3<T>{};
-            if (b2 > r2 * f2)
-                return at_edges == occlusion::one_sided ? forward : basic_vec3<T>{};
-            return next - prev;
-        }
-        if (at_border == border::invalid)
-            return {};
-        if (has_next)
-            return next - p0;
-        if (has_prev)
-            return p0 - prev;
-        return {};
+        return detail::tangent(p0, prev, has_prev, next, has_next, static_cast<T>(edge_ratio * edge_ratio),
+                               at_edges != occlusion::keep, at_border == border::one_sided,
+                               at_edges == occlusion::invalid);
     }
 };
 

@@ -43,6 +43,7 @@
 #include <vita/core/error.hpp>
 #include <vita/core/shape.hpp>
 #include <vita/geometry/backproject.hpp>
+#include <vita/geometry/branchless.hpp>
 #include <vita/geometry/depth_kind.hpp>
 #include <vita/geometry/elevation.hpp>
 #include <vita/geometry/image_view.hpp>
@@ -74,6 +75,38 @@ struct pseudo_labels_result
     std::int64_t valid_pixels;     ///< number of pixels with valid == 1
     bool used_fallback;            ///< whether the plane came from the `fallback` region
 };
+
+namespace detail {
+
+/// The per-pixel pass of `pseudo_labeler` over pixels [begin, end) of one row: points (x, y, z)
+/// and normalised inverse depth dd (0 = invalid) in, slope, elevation and validity out. The
+/// neighbours lie at the offsets left, right, up, down (unused where has_* is false, e.g. at the
+/// image border; pass 0). Branch-free over restrict-qualified pointers with the stencil policy
+/// unpacked into loop-invariant values: in that form GCC vectorises the interior of each row with
+/// default flags (through struct members it did not), see <vita/geometry/branchless.hpp>.
+template <class T>
+void label_span(const T* __restrict x, const T* __restrict y, const T* __restrict z, const T* __restrict dd,
+                T* __restrict out_slope, T* __restrict out_elevation, T* __restrict out_valid, std::int64_t begin,
+                std::int64_t end, std::int64_t left, std::int64_t right, std::int64_t up, std::int64_t down,
+                bool has_left, bool has_right, bool has_up, bool has_down, T r2, bool detect, bool one_sided_border,
+                bool invalid_edges, basic_vec3<T> g, T b, T beta, T depth_ratio_scale)
+{
+    for (std::int64_t i = begin; i < end; ++i) {
+        const basic_vec3<T> p0{x[i], y[i], z[i]};
+        const std::int64_t l = i + left, r = i + right, u = i + up, n = i + down;
+        const basic_vec3<T> tu = tangent(p0, {x[l], y[l], z[l]}, has_left & (dd[l] > 0), {x[r], y[r], z[r]},
+                                         has_right & (dd[r] > 0), r2, detect, one_sided_border, invalid_edges);
+        const basic_vec3<T> tv = tangent(p0, {x[u], y[u], z[u]}, has_up & (dd[u] > 0), {x[n], y[n], z[n]},
+                                         has_down & (dd[n] > 0), r2, detect, one_sided_border, invalid_edges);
+        const basic_vec3<T> normal = cross(tu, tv);  // zero where the stencil gave no tangent
+        const bool ok = (dd[i] > 0) & (squared_norm(normal) > T(0));
+        out_slope[i] = blend(ok, slope_risk(normal, g, dd[i] * depth_ratio_scale), T(0));
+        out_elevation[i] = blend(ok, elevation_risk(dot(p0, g) - b, beta), T(0));
+        out_valid[i] = blend(ok, T(1), T(0));
+    }
+}
+
+}  // namespace detail
 
 /// Geometric pseudo-label generator: a template over the projection and plane-fit policies, with
 /// the remaining conventions as public members carrying their defaults.
@@ -198,33 +231,33 @@ struct pseudo_labeler
         // 5. per-pixel pass in T: normal, slope risk, elevation risk, validity
         pseudo_labels_result<image<T>> out{image<T>(rows, cols), image<T>(rows, cols), image<T>(rows, cols),
                                            ground, median, 0, used_fallback};
-        T* slope = out.slope.values.data();
-        T* elevation = out.elevation.values.data();
-        T* valid = out.valid.values.data();
-        const T* d = inv.data();
-        const basic_vec3<T> n_gnd = vec3_cast<T>(ground.normal);
-        const T b_gnd = static_cast<T>(ground.offset), beta_t = static_cast<T>(beta);
-        const T ratio_scale = static_cast<T>(depth_ratio_scale);
-        std::int64_t labelled = 0;
-        for (std::int64_t r = 0; r < rows; ++r)
-            for (std::int64_t c = 0; c < cols; ++c) {
-                const std::int64_t i = r * cols + c;
-                if (!(d[i] > 0))
-                    continue;
-                const basic_vec3<T> p0 = at(i);
-                const std::int64_t left = c > 0 ? i - 1 : i, right = c + 1 < cols ? i + 1 : i;
-                const std::int64_t up = r > 0 ? i - cols : i, down = r + 1 < rows ? i + cols : i;
-                const basic_vec3<T> tu =
-                    stencil(p0, at(left), left != i && d[left] > 0, at(right), right != i && d[right] > 0);
-                const basic_vec3<T> tv = stencil(p0, at(up), up != i && d[up] > 0, at(down), down != i && d[down] > 0);
-                const basic_vec3<T> normal = cross(tu, tv);  // zero where the stencil gave no tangent
-                if (!(squared_norm(normal) > T(0)))
-                    continue;
-                slope[i] = slope_risk(normal, n_gnd, d[i] * ratio_scale);
-                elevation[i] = elevation_risk(dot(p0, n_gnd) - b_gnd, beta_t);
-                valid[i] = T(1);
-                ++labelled;
+        const basic_vec3<T> g = vec3_cast<T>(ground.normal);
+        const T b = static_cast<T>(ground.offset), beta_t = static_cast<T>(beta);
+        const T ratio = static_cast<T>(depth_ratio_scale);
+        const T r2 = static_cast<T>(stencil.edge_ratio * stencil.edge_ratio);
+        const bool detect = stencil.at_edges != occlusion::keep;
+        const bool one_sided_border = stencil.at_border == border::one_sided;
+        const bool invalid_edges = stencil.at_edges == occlusion::invalid;
+        const auto span = [&](std::int64_t begin, std::int64_t end, std::int64_t left, std::int64_t right,
+                              std::int64_t up, std::int64_t down) {
+            detail::label_span(px.data(), py.data(), pz.data(), inv.data(), out.slope.values.data(),
+                               out.elevation.values.data(), out.valid.values.data(), begin, end, left, right, up, down,
+                               left != 0, right != 0, up != 0, down != 0, r2, detect, one_sided_border, invalid_edges,
+                               g, b, beta_t, ratio);
+        };
+        for (std::int64_t r = 0; r < rows; ++r) {
+            const std::int64_t row = r * cols, up = r > 0 ? -cols : 0, down = r + 1 < rows ? cols : 0;
+            if (cols == 1) {
+                span(row, row + 1, 0, 0, up, down);
+                continue;
             }
+            span(row, row + 1, 0, 1, up, down);                  // first column: no left neighbour
+            span(row + 1, row + cols - 1, -1, 1, up, down);      // interior: vectorised
+            span(row + cols - 1, row + cols, -1, 0, up, down);   // last column: no right neighbour
+        }
+        std::int64_t labelled = 0;
+        for (const T v : out.valid.values)
+            labelled += v != T(0);
         out.valid_pixels = labelled;
         return out;
     }

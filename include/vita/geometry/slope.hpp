@@ -2,9 +2,9 @@
 /// @file
 /// Slope risk of one pixel (paper Sec. III-D, Eq. for \f$g^{\text{slope}}\f$).
 
-#include <algorithm>
 #include <cmath>
 
+#include <vita/geometry/branchless.hpp>
 #include <vita/geometry/vec3.hpp>
 
 namespace vita::geometry {
@@ -14,16 +14,17 @@ namespace vita::geometry {
 /// with \f$\hat{\mathbf n} = \mathbf n / \|\mathbf n\|\f$ (`normal` need not be unit; it must be
 /// non-zero), `ground_normal` unit, and `depth_ratio` = D/D̃ computed on inverse depth (so that it
 /// "downweights distant regions" as the paper intends; see <vita/geometry/depth_kind.hpp>).
-/// The absolute value makes the risk independent of the normals' orientation.
+/// The absolute value makes the risk independent of the normals' orientation. Branch-free
+/// (<vita/geometry/branchless.hpp>).
 ///
 /// @code
 /// double g = vita::geometry::slope_risk(n, plane.normal, d / median_d);
 /// @endcode
 template <class T>
-T slope_risk(const basic_vec3<T>& normal, const basic_vec3<T>& ground_normal, T depth_ratio)
+[[gnu::always_inline]] inline T slope_risk(const basic_vec3<T>& normal, const basic_vec3<T>& ground_normal, T depth_ratio)
 {
-    const T cosine = std::abs(dot(normal, ground_normal)) / norm(normal);
-    return std::clamp((T(1) - cosine) * depth_ratio, T(0), T(1));
+    const T cosine = std::abs(dot(normal, ground_normal)) * detail::reciprocal_sqrt(squared_norm(normal));
+    return detail::clamp((T(1) - cosine) * depth_ratio, T(0), T(1));
 }
 
 }  // namespace vita::geometry
