@@ -106,16 +106,17 @@ public:
     template <class Score, class Target>
     void add(const Score& score, const Target& target)
     {
-        std::vector<binary_counts> batch;
-        const std::int64_t images = detail::for_each_labelled_pixel(
-            score, target, options_.ignore_label, [&](std::int64_t image, double s, bool positive) {
-                batch.resize(static_cast<std::size_t>(image) + 1);
-                binary_counts& c = batch[static_cast<std::size_t>(image)];
-                const bool predicted = s >= options_.threshold;
+        const auto in = detail::read_labelled(score, target, options_.ignore_label);
+        for (std::int64_t b = 0; b < in.images; ++b) {
+            binary_counts c;
+            for (std::int64_t i = b * in.pixels; i < (b + 1) * in.pixels; ++i) {
+                if (in.target[i] == options_.ignore_label)
+                    continue;
+                const bool positive = in.target[i] == 1, predicted = in.score[i] >= options_.threshold;
                 (predicted ? (positive ? c.tp : c.fp) : (positive ? c.fn : c.tn)) += 1;
-            });
-        batch.resize(static_cast<std::size_t>(images));
-        images_.insert(images_.end(), batch.begin(), batch.end());
+            }
+            images_.push_back(c);
+        }
     }
 
     /// The dataset-level counts (the sum over images).

@@ -75,13 +75,17 @@ public:
     template <class Score, class Target>
     void add(const Score& score, const Target& target)
     {
-        detail::for_each_labelled_pixel(score, target, options_.ignore_label, [&](std::int64_t, double s, bool positive) {
-            const std::int64_t j = bin(s);
+        const auto in = detail::read_labelled(score, target, options_.ignore_label);
+        for (std::size_t i = 0; i < in.score.size(); ++i) {
+            if (in.target[i] == options_.ignore_label)
+                continue;
+            const bool positive = in.target[i] == 1;
+            const std::int64_t j = bin(in.score[i]);
             if (j < 0)
                 (positive ? below_positives_ : below_negatives_) += 1;
             else
                 (positive ? positives_ : negatives_)[static_cast<std::size_t>(j)] += 1;
-        });
+        }
     }
 
     /// The confusion counts at threshold t_j (a pixel is positive iff its score >= t_j).
