@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -24,7 +25,9 @@ int main(int argc, char** argv)
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "vita: error: %s\n", e.what());
+        // vita's own errors already start with "vita: "
+        const std::string message = e.what();
+        std::fprintf(stderr, "%s%s\n", message.rfind("vita: ", 0) == 0 ? "" : "vita: error: ", message.c_str());
         return 1;
     }
     return 0;
