@@ -2,7 +2,8 @@
 # The whole test suite on a fresh Debian 12 machine: installs what is missing, configures, builds
 # and runs ctest in two configurations:
 #   1. build/release   Release, LibTorch backend and model when LibTorch is installed (AUTO)
-#   2. build/sanitize  Debug + AddressSanitizer/UndefinedBehaviorSanitizer, VITA_WITH_TORCH=OFF
+#   2. build/sanitize  Debug + AddressSanitizer/UndefinedBehaviorSanitizer, VITA_WITH_TORCH=OFF: the
+#                      core tests and examples (header, package and compile-fail checks run in 1)
 # Environment: VITA_TEST_CONFIGS="release sanitize" (the default) selects the configurations,
 #              VITA_JOBS (default: nproc) the build parallelism.
 set -euo pipefail
@@ -20,7 +21,8 @@ fi
 for config in $configs; do
   case $config in
     release)  args=(-DCMAKE_BUILD_TYPE=Release -DVITA_WITH_TORCH=AUTO) ;;
-    sanitize) args=(-DCMAKE_BUILD_TYPE=Debug -DVITA_SANITIZE=ON -DVITA_WITH_TORCH=OFF -DVITA_BUILD_BENCH=OFF) ;;
+    sanitize) args=(-DCMAKE_BUILD_TYPE=Debug -DVITA_SANITIZE=ON -DVITA_WITH_TORCH=OFF -DVITA_BUILD_BENCH=OFF
+                   -DVITA_BUILD_CHECKS=OFF -DVITA_BUILD_APPS=OFF) ;;
     *) echo "unknown configuration '$config' (release, sanitize)" >&2; exit 2 ;;
   esac
   echo "=== vita tests: $config"

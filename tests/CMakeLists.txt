@@ -60,9 +60,14 @@ if(VITA_HAS_TORCH)
   endif()
 endif()
 
-# Every public header compiles on its own.
-add_subdirectory(headers)
-# An outside project consumes the installed package.
-add_subdirectory(package)
-# Every static_assert message has a compile-fail test.
-add_subdirectory(compile_fail)
+# Build-level checks: they compile rather than run, so one configuration needs them (the sanitized
+# build of scripts/test.sh turns them off).
+option(VITA_BUILD_CHECKS "Header self-containment, compile-fail and install-consumer tests" ON)
+if(VITA_BUILD_CHECKS)
+  # Every public header compiles on its own.
+  add_subdirectory(headers)
+  # An outside project consumes the installed package.
+  add_subdirectory(package)
+  # Every static_assert message has a compile-fail test.
+  add_subdirectory(compile_fail)
+endif()
