@@ -86,7 +86,8 @@ nn::sam2::Sam2ImageModelOptions resolve_options(const sam2_run& run, const nn::c
 #ifdef VITA_APP_WITH_YAML
         return sam2_options_from_yaml(run.config, size);
 #else
-        throw argument_error("--config '" + run.config + "': this vita was built without yaml-cpp; name a size instead");
+        throw argument_error("--config '" + run.config +
+                             "': this vita was built without yaml-cpp; name a size instead");
 #endif
     }
     throw argument_error("--config '" + run.config +

@@ -52,7 +52,8 @@ inline sam2::Sam2ImageModelOptions sam2_options_from_checkpoint(const nn::checkp
 {
     const torch::Tensor* pos_embed = tensors.find("image_encoder.trunk.pos_embed");
     if (!pos_embed || pos_embed->dim() != 4)
-        throw io_error("checkpoint '" + path + "' is not a SAM2 checkpoint: it has no 4-d 'image_encoder.trunk.pos_embed'");
+        throw io_error("checkpoint '" + path +
+                       "' is not a SAM2 checkpoint: it has no 4-d 'image_encoder.trunk.pos_embed'");
     const std::string blocks = "image_encoder.trunk.blocks.";
     std::set<std::int64_t> indices;
     for (const auto& key : tensors.keys())
@@ -65,7 +66,8 @@ inline sam2::Sam2ImageModelOptions sam2_options_from_checkpoint(const nn::checkp
         throw io_error("checkpoint '" + path + "' is none of the official SAM2 sizes (trunk width " +
                        std::to_string(embed_dim) + ", " + std::to_string(depth) +
                        " blocks); name its YAML config with --config");
-    const auto version = tensors.contains("no_obj_embed_spatial") ? sam2::model_version::sam2_1 : sam2::model_version::sam2;
+    const auto version =
+        tensors.contains("no_obj_embed_spatial") ? sam2::model_version::sam2_1 : sam2::model_version::sam2;
     return sam2::sam2_options(*size, version, image_size);
 }
 
@@ -125,7 +127,8 @@ private:
 
 /// The options of an official SAM2 YAML config (e.g. `sam2.1_hiera_b+.yaml`); `image_size`
 /// overrides the config's when set. SAM2.1 when the config sets `no_obj_embed_spatial`.
-inline sam2::Sam2ImageModelOptions sam2_options_from_yaml(const std::string& path, std::optional<std::int64_t> image_size)
+inline sam2::Sam2ImageModelOptions sam2_options_from_yaml(const std::string& path,
+                                                          std::optional<std::int64_t> image_size)
 {
     YAML::Node root;
     try {
@@ -234,9 +237,12 @@ inline sam2::Sam2ImageModelOptions sam2_options_from_yaml(const std::string& pat
         const detail::yaml_part args(extra, "model.sam_mask_decoder_extra_args", path, nullptr,
                                      {"dynamic_multimask_via_stability", "dynamic_multimask_stability_delta",
                                       "dynamic_multimask_stability_thresh"});
-        if (auto v = args.get<bool>("dynamic_multimask_via_stability")) decoder.dynamic_multimask_via_stability(*v);
-        if (auto v = args.get<double>("dynamic_multimask_stability_delta")) decoder.dynamic_multimask_stability_delta(*v);
-        if (auto v = args.get<double>("dynamic_multimask_stability_thresh")) decoder.dynamic_multimask_stability_thresh(*v);
+        if (auto v = args.get<bool>("dynamic_multimask_via_stability"))
+            decoder.dynamic_multimask_via_stability(*v);
+        if (auto v = args.get<double>("dynamic_multimask_stability_delta"))
+            decoder.dynamic_multimask_stability_delta(*v);
+        if (auto v = args.get<double>("dynamic_multimask_stability_thresh"))
+            decoder.dynamic_multimask_stability_thresh(*v);
     }
 
     const auto encoder_scalp = encoder.get<std::int64_t>("scalp").value_or(0);

@@ -150,7 +150,8 @@ TEST_CASE("a bare state dict with its _metadata and a protocol-4 pickle both loa
             CHECK(torch::equal(ck::load_checkpoint(path)["w"], torch::arange(4, torch::kFloat)));
 
             CHECK_THROWS_AS(ck::load_checkpoint(dir + "/legacy.pt"), vita::io_error);
-            CHECK_THROWS_WITH(ck::load_checkpoint(dir + "/legacy.pt"), Contains("is a legacy torch.save file"));
+            CHECK_THROWS_WITH(ck::load_checkpoint(dir + "/legacy.pt"),
+                              Contains("is a bare pickle, not a zip archive: a legacy torch.save file"));
         }
 }
 

@@ -17,7 +17,10 @@ using vita::test::checkpoint::scratch_dir;
 namespace vita::test::checkpoint {
 
 /// The module of tests/data/checkpoint/module.pt: Linear(3, 2) then BatchNorm1d(2).
-inline torch::nn::Sequential linear_bn() { return torch::nn::Sequential(torch::nn::Linear(3, 2), torch::nn::BatchNorm1d(2)); }
+inline torch::nn::Sequential linear_bn()
+{
+    return torch::nn::Sequential(torch::nn::Linear(3, 2), torch::nn::BatchNorm1d(2));
+}
 
 }  // namespace vita::test::checkpoint
 

@@ -55,8 +55,8 @@ inline std::vector<std::string> fixture_dirs()
     static const scratch_dir fresh;
     static const std::vector<std::string> dirs = [] {
         std::vector<std::string> d{fixture_dir()};
-        if (python_has_torch() &&
-            std::system((std::string(python()) + " " + fixture("make_fixtures.py") + " " + fresh.file("")).c_str()) == 0)
+        const auto command = std::string(python()) + " " + fixture("make_fixtures.py") + " " + fresh.file("");
+        if (python_has_torch() && std::system(command.c_str()) == 0)
             d.push_back(fresh.file(""));
         return d;
     }();

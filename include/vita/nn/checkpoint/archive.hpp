@@ -34,8 +34,9 @@ namespace vita::nn::checkpoint {
 class archive_reader
 {
 public:
-    /// Opens `path`; throws `vita::io_error` if it cannot be read, is not a zip archive (a legacy
-    /// pre-1.6 `torch.save` file is recognised and named as such) or is truncated or corrupt.
+    /// Opens `path`; throws `vita::io_error` if it cannot be read, is not a zip archive (a bare
+    /// pickle, such as a legacy pre-1.6 `torch.save` file, is recognised and named as such) or is
+    /// truncated or corrupt.
     explicit archive_reader(std::string path) : path_(std::move(path))
     {
         std::ifstream in(path_, std::ios::binary);
@@ -46,8 +47,9 @@ public:
         if (in.gcount() == 4 && magic[0] == 'P' && magic[1] == 'K') {
             // a zip archive: local file header or (empty archive) end of central directory
         } else if (in.gcount() >= 2 && static_cast<unsigned char>(magic[0]) == 0x80 && magic[1] <= 5) {
-            throw io_error("'" + path_ + "' is a legacy torch.save file (the format before PyTorch 1.6), which vita " +
-                           "does not read; load and save it again with a recent torch.save");
+            throw io_error("'" + path_ + "' is a bare pickle, not a zip archive: a legacy torch.save file (the " +
+                           "format before PyTorch 1.6) or a plain pickle, which vita does not read; load it in " +
+                           "Python and save it again with torch.save");
         } else {
             throw io_error("'" + path_ + "' is not a checkpoint: a torch.save file is a zip archive");
         }

@@ -70,7 +70,8 @@ public:
                     break;
                 case '.':  // STOP
                     if (stack_.size() != 1 || !marks_.empty())
-                        fail(at, "malformed pickle: STOP with " + std::to_string(stack_.size()) + " values on the stack");
+                        fail(at, "malformed pickle: STOP with " + std::to_string(stack_.size()) +
+                                     " values on the stack");
                     return std::move(stack_.back());
                 case '(': marks_.push_back(stack_.size()); break;  // MARK
                 case '0': pop(at); break;                           // POP
