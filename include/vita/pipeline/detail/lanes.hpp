@@ -4,7 +4,7 @@
 /// which the fused post-processing uses for the body of its loops (the scalar backend takes the
 /// remainder). Every element-wise primitive is a loop over the N lanes that the compiler
 /// vectorises; `exp` and `sigmoid` use a branch-free exponential (Cephes' range reduction and
-/// polynomial, about 1 ulp) instead of the library call, which no compiler vectorises without
+/// polynomial, about 1 ulp) instead of the library call, which GCC does not vectorise without
 /// -ffast-math. Any element-wise policy written with `B::` primitives runs on it unchanged. Not
 /// part of the public API.
 
@@ -64,6 +64,7 @@ inline bool finite_bits(T x)
 /// |x| is clamped to 88.37 (float) or 708.3 (double) by an integer min on its bits: large results
 /// saturate (about 2.5e38 or 1e308) instead of overflowing, float results below about 1e-38 are 0
 /// and double ones stop at about 1e-308; within that range the relative error is about 1 ulp.
+/// NaN is not propagated (it is clamped like a large |x|): the fused pass checks its inputs first.
 template <class T>
 inline T exp_no_libm(T x)
 {
