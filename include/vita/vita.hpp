@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// The umbrella header of vita's backend-neutral core: backend deduction and contract, the scalar
-/// backend, errors and checks, uncertainty, fusion, metrics and the inference post-processing.
+/// backend, errors and checks, losses, multi-hypothesis strategies, uncertainty, fusion, metrics and
+/// the inference post-processing.
 /// It never includes Eigen, xtensor or LibTorch: include the backend headers you use next to it.
 ///
 /// @code
@@ -19,6 +20,22 @@
 #include <vita/core/check.hpp>
 #include <vita/core/error.hpp>
 #include <vita/core/shape.hpp>
+
+#include <vita/loss/bce.hpp>
+#include <vita/loss/focal.hpp>
+#include <vita/loss/reduction.hpp>
+#include <vita/loss/smooth_l1.hpp>
+#include <vita/loss/ssi_depth.hpp>
+#include <vita/loss/tversky.hpp>
+
+#include <vita/strategy/amcl.hpp>
+#include <vita/strategy/independent.hpp>
+#include <vita/strategy/pdt.hpp>
+#include <vita/strategy/relaxed_wta.hpp>
+#include <vita/strategy/schedule/constant.hpp>
+#include <vita/strategy/schedule/exponential.hpp>
+#include <vita/strategy/schedule/linear.hpp>
+#include <vita/strategy/wta.hpp>
 
 #include <vita/uncertainty/confidence.hpp>
 #include <vita/uncertainty/entropy.hpp>
