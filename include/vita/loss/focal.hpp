@@ -14,7 +14,7 @@ namespace vita::loss {
 /// \f[ \ell(x, y) = -\alpha_t\,(1-p_t)^{\gamma}\,\log p_t, \qquad
 ///     \frac{\partial\ell}{\partial x} = (2y-1)\,\alpha_t\,(1-p_t)^{\gamma}\,
 ///     \big(\gamma\,p_t\log p_t - (1-p_t)\big). \f]
-/// Paper: the per-pixel term of each PDT hypothesis, Eq. (L_k), Sec. III-C; focal loss [focal].
+/// Paper: the per-pixel term of each PDT hypothesis, Eq. (L_k), Sec. III-D; focal loss [focal].
 ///
 /// Both factors are evaluated in log space: \f$\log p_t = \log\sigma(z)\f$ and
 /// \f$(1-p_t)^\gamma = \exp(\gamma\log\sigma(-z))\f$. So the value is finite at |x| = 100, and —

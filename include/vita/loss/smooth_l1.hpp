@@ -13,7 +13,7 @@ namespace vita::loss {
 /// With \f$d = \hat r - r\f$:
 /// \f[ \ell = \begin{cases} \tfrac{1}{2} d^2/\beta & |d| < \beta \\ |d| - \tfrac{1}{2}\beta & \text{else}\end{cases},
 ///     \qquad \frac{\partial\ell}{\partial\hat r} = \begin{cases} d/\beta & |d| < \beta \\ \operatorname{sign} d & \text{else}\end{cases} \f]
-/// (PyTorch's `smooth_l1_loss`; β = 0 is the L1 loss). Paper: \f$\mathcal L_{geo}\f$, Sec. III-D,
+/// (PyTorch's `smooth_l1_loss`; β = 0 is the L1 loss). Paper: \f$\mathcal L_{geo}\f$, Sec. III-E,
 /// applied to the predicted risks \f$R_c = \sigma(\cdot)\f$ against the pseudo risk maps \f$g^c\f$.
 ///
 /// Parameter: `beta` = 1 (PyTorch's default; the paper does not state one). Risks lie in [0, 1],

@@ -18,7 +18,7 @@ namespace vita::loss {
 /// \f[ \hat s = \frac{\sum (\hat d - \bar{\hat d})(d - \bar d)}{\sum (\hat d - \bar{\hat d})^2},\qquad
 ///     \hat t = \bar d - \hat s\,\bar{\hat d},\qquad
 ///     \mathcal L_{distill} = \frac{1}{n}\sum |\hat s\,\hat d + \hat t - d|. \f]
-/// Paper: Eq. (L_distill), Sec. III-D; d is the teacher's (DepthAnything 3) relative depth.
+/// Paper: Eq. (L_distill), Sec. III-E; d is the teacher's (DepthAnything 3) relative depth.
 ///
 /// The gradient with respect to \f$\hat d\f$ includes the dependence of \f$\hat s, \hat t\f$ on the
 /// prediction (as autograd through the closed form would): with \f$g_i = \operatorname{sign}(r_i)\f$,

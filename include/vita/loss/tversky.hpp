@@ -19,7 +19,7 @@ namespace vita::loss {
 /// and with \f$N = TP+\epsilon\f$, \f$D\f$ the denominator,
 /// \f$\partial\mathcal L/\partial p_i = -\big(y_i D - N\,(y_i + \alpha^{FP}(1-y_i) - \alpha^{FN} y_i)\big)/D^2\f$,
 /// times \f$p_i(1-p_i)\f$ for the logit.
-/// Paper: Eq. (Tversky), Sec. III-C — the region term of each PDT hypothesis. A high
+/// Paper: Eq. (Tversky), Sec. III-D — the region term of each PDT hypothesis. A high
 /// \f$\alpha^{FP}\f$ penalises predicting untraversable pixels as traversable. Dice is
 /// \f$\alpha^{FP} = \alpha^{FN} = 0.5\f$.
 ///

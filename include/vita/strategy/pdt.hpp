@@ -28,7 +28,7 @@ struct perspective
 /// \f[ \mathcal L_k = \mathcal L_{focal}(M_k, Y;\,\alpha_k, \gamma_k)
 ///       + \mathcal L_{Tversky}(M_k, Y;\,\alpha^{FP}_k, \alpha^{FN}_k),\qquad
 ///     \mathcal L_{sem} = \frac1B\sum_b\sum_k \mathcal L_{bk}. \f]
-/// Paper: Eqs. (L_k), (Tversky) and (L_sem), Sec. III-C; defaults from Sec. IV-B:
+/// Paper: Eqs. (L_k), (Tversky) and (L_sem), Sec. III-D; defaults from Sec. IV-B:
 ///
 /// | token | focal α | focal γ | α_FP | α_FN |
 /// |---|---|---|---|---|
