@@ -26,16 +26,16 @@ enum class channel_order { bgr, rgb };
 /// @code
 /// auto x = vita::nn::sam2::preprocess_image(cv::imread("scene.jpg"), 512);
 /// @endcode
-inline torch::Tensor preprocess_image(const cv::Mat& image, std::int64_t resolution,
+inline torch::Tensor preprocess_image(const ::cv::Mat& image, std::int64_t resolution,
                                       channel_order order = channel_order::bgr)
 {
     if (image.empty() || image.type() != CV_8UC3)
-        throw shape_error("argument 'image' must be a non-empty CV_8UC3 cv::Mat (8-bit, 3 channels); got type " +
+        throw shape_error("argument 'image' must be a non-empty CV_8UC3 ::cv::Mat (8-bit, 3 channels); got type " +
                           std::to_string(image.type()) + " with " + std::to_string(image.rows) + "x" +
                           std::to_string(image.cols) + " pixels");
-    cv::Mat rgb;
+    ::cv::Mat rgb;
     if (order == channel_order::bgr)
-        cv::cvtColor(image, rgb, cv::COLOR_BGR2RGB);
+        ::cv::cvtColor(image, rgb, ::cv::COLOR_BGR2RGB);
     else
         rgb = image.isContinuous() ? image : image.clone();
     const auto hwc = torch::from_blob(rgb.data, {rgb.rows, rgb.cols, 3}, torch::kUInt8);
