@@ -47,16 +47,24 @@ inline torch::Tensor max_pool_hw(const torch::Tensor& x, std::int64_t sh, std::i
     return cropped.reshape(sizes).amax({d - 2, d});
 }
 
-/// Zero-pads (B, H, W, C) at the bottom/right to multiples of `ws` and splits it into
-/// (B·nWin, ws, ws, C) windows, ordered row-major over the window grid (official `window_partition`).
-inline std::tuple<torch::Tensor, std::int64_t, std::int64_t> window_partition(const torch::Tensor& x, std::int64_t ws)
+/// Pads (B, H, W, C) at the bottom/right to multiples of `ws` and splits it into
+/// (B·nWin, ws, ws, C) windows, ordered row-major over the window grid, tokens row-major inside a
+/// window (official `window_partition`). Padded tokens are zeros, or `pad_value` (C) when given.
+inline std::tuple<torch::Tensor, std::int64_t, std::int64_t> window_partition(const torch::Tensor& x, std::int64_t ws,
+                                                                              const torch::Tensor& pad_value = {})
 {
     const auto b = x.size(0), h = x.size(1), w = x.size(2), c = x.size(3);
     const auto hp = (h + ws - 1) / ws * ws;
     const auto wp = (w + ws - 1) / ws * ws;
     auto padded = x;
-    if (hp != h || wp != w)
-        padded = torch::constant_pad_nd(x, {0, 0, 0, wp - w, 0, hp - h});
+    if (hp != h || wp != w) {
+        if (pad_value.defined()) {
+            padded = pad_value.expand({b, hp, wp, c}).clone(at::MemoryFormat::Contiguous);
+            padded.slice(1, 0, h).slice(2, 0, w).copy_(x);
+        } else {
+            padded = torch::constant_pad_nd(x, {0, 0, 0, wp - w, 0, hp - h});
+        }
+    }
     auto windows = padded.view({b, hp / ws, ws, wp / ws, ws, c}).permute({0, 1, 3, 2, 4, 5}).reshape({-1, ws, ws, c});
     return {windows, hp, wp};
 }
@@ -112,14 +120,18 @@ public:
                   "must divide dim_out = " + std::to_string(options.dim_out()));
     }
 
-    torch::Tensor forward(const torch::Tensor& x)
+    torch::Tensor forward(const torch::Tensor& x) { return detail::linear(proj, attend(detail::linear(qkv, x))); }
+
+    /// The attention between the projections: qkv(x) (B, H, W, 3·dim_out) → (B, H/s, W/s, dim_out),
+    /// to which `proj` is still to be applied (it acts per token, so it commutes with cropping).
+    torch::Tensor attend(const torch::Tensor& qkv_out) const
     {
-        const auto b = x.size(0);
-        auto h = x.size(1), w = x.size(2);
+        const auto b = qkv_out.size(0);
+        auto h = qkv_out.size(1), w = qkv_out.size(2);
         const auto heads = options.num_heads();
         const auto hd = options.dim_out() / heads;
         // (3, B, heads, H, W, hd): one copy; q, k and v are then contiguous slices.
-        const auto t = qkv(x).view({b, h, w, 3, heads, hd}).permute({3, 0, 4, 1, 2, 5}).contiguous();
+        const auto t = qkv_out.view({b, h, w, 3, heads, hd}).permute({3, 0, 4, 1, 2, 5}).contiguous();
         auto q = t[0];
         if (options.q_stride()) {
             const auto& s = *options.q_stride();
@@ -129,7 +141,7 @@ public:
         }
         const auto out = detail::attention(q.reshape({b, heads, h * w, hd}), t[1].view({b, heads, -1, hd}),
                                            t[2].view({b, heads, -1, hd}));
-        return proj(out.view({b, heads, h, w, hd}).permute({0, 2, 3, 1, 4}).reshape({b, h, w, heads * hd}));
+        return out.view({b, heads, h, w, hd}).permute({0, 2, 3, 1, 4}).reshape({b, h, w, heads * hd});
     }
 
     MultiScaleAttentionOptions options;
@@ -200,13 +212,16 @@ public:
         const auto xn = norm1(x);
         auto shortcut = x;
         if (proj) {
-            shortcut = proj(xn);
+            shortcut = detail::linear(proj, xn);
             if (const auto& s = options.q_stride())
                 shortcut = detail::max_pool_hw(shortcut, (**s)[0], (**s)[1]);
         }
         torch::Tensor y;
         if (const auto ws = options.window_size(); ws > 0) {
-            auto [windows, hp, wp] = detail::window_partition(xn, ws);
+            // qkv runs on the real tokens only; a zero-padded token's qkv is exactly the bias, so
+            // the windows are padded with it: the same keys and values as the reference, with
+            // no GEMM rows spent on padding. proj runs after the crop for the same reason.
+            auto [windows, hp, wp] = detail::window_partition(detail::linear(attn->qkv, xn), ws, attn->qkv->bias);
             auto out_ws = ws;
             auto h = xn.size(1), w = xn.size(2);
             if (const auto& s = options.q_stride()) {
@@ -216,7 +231,7 @@ public:
                 hp = (h + out_ws - 1) / out_ws * out_ws;
                 wp = (w + out_ws - 1) / out_ws * out_ws;
             }
-            y = shortcut + detail::window_unpartition(attn(windows), out_ws, hp, wp, h, w);
+            y = shortcut + detail::linear(attn->proj, detail::window_unpartition(attn->attend(windows), out_ws, hp, wp, h, w));
         } else {
             y = shortcut + attn(xn);
         }

@@ -10,6 +10,29 @@
 
 namespace vita::nn::sam2 {
 
+namespace detail {
+
+/// `layer(x)`, computed by oneDNN (`mkldnn_linear`) for large float32 CPU inputs when autograd is
+/// off (NoGradGuard / InferenceMode) and LibTorch has oneDNN: on a CPU build whose BLAS is
+/// OpenBLAS this is 1.5-2x faster than `torch::linear`. Same maths (only the summation order
+/// differs); everything else falls back to `torch::linear`.
+inline torch::Tensor linear(const torch::nn::Linear& layer, const torch::Tensor& x)
+{
+    constexpr std::int64_t min_rows = 256;  // below this the layout conversions do not pay
+    const auto k = x.size(-1);
+    if (at::hasMKLDNN() && at::globalContext().userEnabledMkldnn() && !torch::GradMode::is_enabled() &&
+        x.device().is_cpu() && x.scalar_type() == torch::kFloat32 && layer->weight.scalar_type() == torch::kFloat32 &&
+        x.numel() / k >= min_rows) {
+        auto sizes = x.sizes().vec();
+        sizes.back() = layer->weight.size(0);
+        const auto y = torch::mkldnn_linear(x.reshape({-1, k}).contiguous().to_mkldnn(), layer->weight, layer->bias);
+        return y.to_dense().view(sizes);
+    }
+    return layer.ptr()->forward(x);
+}
+
+}  // namespace detail
+
 /// The activation between the layers of an `Mlp`: ReLU (the official default: two-way transformer,
 /// hypernetworks, IoU and object-score heads) or exact-erf GELU (the Hiera blocks).
 enum class activation { relu, gelu };
@@ -50,7 +73,7 @@ public:
     {
         const auto n = layers->size();
         for (std::size_t i = 0; i < n; ++i) {
-            x = layers[i]->as<torch::nn::Linear>()->forward(x);
+            x = detail::linear(torch::nn::Linear(layers->ptr<torch::nn::LinearImpl>(i)), x);
             if (i + 1 < n)
                 x = options.act() == activation::relu ? torch::relu(x) : torch::gelu(x);
         }

@@ -59,7 +59,7 @@ struct PromptEmbeddings
 ///
 /// @code
 /// vita::nn::sam2::PromptEncoder enc(vita::nn::sam2::PromptEncoderOptions(256, {32, 32}, {512, 512}));
-/// auto emb = enc({torch::tensor({{{100.f, 200.f}}}), torch::tensor({{1}})});
+/// auto emb = enc({torch::tensor({{{100.f, 200.f}}}), torch::tensor({{1}}), {}, {}});
 /// @endcode
 class PromptEncoderImpl : public torch::nn::Module
 {

@@ -59,7 +59,7 @@ struct Sam2Prediction
 ///
 /// @code
 /// vita::nn::sam2::Sam2ImageModel model(vita::nn::sam2::base_plus().image_size(512));
-/// auto pred = model->predict(model->encode_image(x), {torch::tensor({{{256.f, 256.f}}}), torch::tensor({{1}})});
+/// auto pred = model->predict(model->encode_image(x), {torch::tensor({{{256.f, 256.f}}}), torch::tensor({{1}}), {}, {}});
 /// @endcode
 class Sam2ImageModelImpl : public torch::nn::Module
 {
