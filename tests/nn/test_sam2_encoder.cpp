@@ -20,7 +20,15 @@ using vita::test::sam2_tolerance;
 TEST_CASE("Hiera trunk levels match the official implementation", "[nn][sam2]")
 {
     auto model = vita::test::golden_model();
-    torch::NoGradGuard no_grad;
+    SECTION("with autograd on (every Linear through torch::linear)")
+    {
+        const auto levels = model->image_encoder->trunk(golden()["input.x"]).levels;
+        for (std::size_t i = 0; i < 4; ++i) {
+            CAPTURE(i);
+            CHECK(max_abs_diff(levels[i].detach(), golden()["trunk.level" + std::to_string(i)]) <= sam2_tolerance);
+        }
+    }
+    torch::NoGradGuard no_grad;  // below: the inference path (oneDNN linears where available)
     SECTION("square input")
     {
         const auto levels = model->image_encoder->trunk(golden()["input.x"]).levels;
@@ -94,7 +102,7 @@ TEST_CASE("SAM2 encoder runs at 512x512 and gives the documented shapes", "[nn][
     CHECK(f.image_embed.sizes() == torch::IntArrayRef({1, 256, 32, 32}));
     CHECK(f.high_res_feats[0].sizes() == torch::IntArrayRef({1, 32, 128, 128}));
     CHECK(f.high_res_feats[1].sizes() == torch::IntArrayRef({1, 64, 64, 64}));
-    const auto pred = model->predict(f, {torch::tensor({{{256.f, 256.f}}}), torch::tensor({{1}})});
+    const auto pred = model->predict(f, {torch::tensor({{{256.f, 256.f}}}), torch::tensor({{1}}), {}, {}});
     CHECK(pred.low_res_masks.sizes() == torch::IntArrayRef({1, 3, 128, 128}));
     CHECK(pred.iou_predictions.sizes() == torch::IntArrayRef({1, 3}));
 }
