@@ -34,3 +34,19 @@ vita_project_target(vita_cli)
 if(VITA_INSTALL)
   install(TARGETS vita_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+# End-to-end runs of the program: every subcommand answers --help; a small synthetic dataset is
+# rendered and evaluated, and the batch pseudo-labeller labels its training split (twice: the
+# second run must skip every image it already labelled).
+if(VITA_BUILD_TESTS)
+  set(_cli $<TARGET_FILE:vita_cli>)
+  set(_work ${CMAKE_CURRENT_BINARY_DIR}/cli-test)
+  add_test(NAME "cli: every subcommand has --help"
+    COMMAND bash -c "set -e; ${_cli} --help; for c in pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2>; do ${_cli} $c --help > /dev/null; done")
+  add_test(NAME "cli: synth renders and evaluates a small dataset"
+    COMMAND bash -c "set -e; rm -rf ${_work}; ${_cli} synth --out ${_work}/synth --scenes 6 --size 64 --seed 1 --evaluate; test -s ${_work}/synth/manifest.json; test -s ${_work}/synth/evaluation.json; test -s ${_work}/synth/contact_sheet.png")
+  add_test(NAME "cli: pseudo-labels labels the synthetic training split, resumably"
+    COMMAND bash -c "set -e; d=${_work}/synth/train; ${_cli} pseudo-labels --depth $d/depth --labels $d/labels --class-map ${_work}/synth/classes.json --depth-kind inverse_depth --images $d/images --out ${_work}/pl --preview; n=$(ls ${_work}/pl | grep -c slope); test $n -gt 0; ${_cli} pseudo-labels --depth $d/depth --labels $d/labels --class-map ${_work}/synth/classes.json --depth-kind inverse_depth --out ${_work}/pl 2>&1 | tee ${_work}/second.log; grep -q ': 0 labelled' ${_work}/second.log")
+  set_tests_properties("cli: pseudo-labels labels the synthetic training split, resumably" PROPERTIES
+    DEPENDS "cli: synth renders and evaluates a small dataset")
+endif()

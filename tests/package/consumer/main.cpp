@@ -1,5 +1,6 @@
 // A user's program: includes the umbrella header of the installed package and runs the paper's
 // inference post-processing on Eigen tensors.
+#include <cmath>
 #include <cstdio>
 
 #include <vita/backend/eigen.hpp>
@@ -12,5 +13,6 @@ int main()
     using B = vita::backend_for_t<decltype(x)>;
     const double s = B::item(B::sum(B::sigmoid(x)));
     std::printf("vita %s consumer: sum of sigmoids = %.6f\n", vita::version_string, s);
-    return s > 2.9 && s < 3.1 ? 0 : 1;
+    // σ(−1) + σ(1) = σ(−2) + σ(2) = 1, σ(0) = 0.5, σ(0.5) = 0.622459
+    return std::abs(s - 3.122459) < 1e-6 ? 0 : 1;
 }
