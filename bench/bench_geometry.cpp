@@ -13,9 +13,9 @@
 #include <vector>
 
 #ifdef __GLIBC__
-#include <malloc.h>
 #endif
 
+#include <vita/core/memory.hpp>
 #include <vita/geometry/pseudo_labels.hpp>
 #include <vita/io/npy.hpp>
 
@@ -150,11 +150,7 @@ BENCHMARK(BM_numpy_total)->UseManualTime()->Iterations(1)->Unit(benchmark::kMill
 
 int main(int argc, char** argv)
 {
-#ifdef __GLIBC__
-    // As in `vita pseudo-labels`: keep freed image buffers in the heap instead of unmapping them.
-    mallopt(M_MMAP_THRESHOLD, 256 << 20);
-    mallopt(M_TRIM_THRESHOLD, 512 << 20);
-#endif
+    vita::keep_large_allocations_in_heap();  // see <vita/core/memory.hpp>
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <vita/backend/eigen.hpp>
+#include <vita/core/memory.hpp>
 #include <vita/backend/xtensor.hpp>
 #include <vita/strategy/pdt.hpp>
 #ifdef VITA_WITH_TORCH
@@ -92,7 +93,8 @@ void torch_autograd(benchmark::State& state)
 }
 #endif
 
-/// Prints every row's time relative to the LibTorch autograd row of this run.
+/// Prints every row's CPU time relative to the LibTorch autograd row of this run (the median over
+/// repetitions when there are several).
 class ratio_reporter : public benchmark::ConsoleReporter
 {
 public:
@@ -100,21 +102,23 @@ public:
     {
         ConsoleReporter::ReportRuns(runs);
         for (const auto& r : runs)
-            times_[r.benchmark_name()] = r.GetAdjustedRealTime();
+            if (r.aggregate_name.empty() || r.aggregate_name == "median")
+                (r.aggregate_name.empty() ? single_ : median_)[r.run_name.function_name] = r.GetAdjustedCPUTime();
     }
     void Finalize() override
     {
         ConsoleReporter::Finalize();
-        const auto base = times_.find("torch_autograd");
-        if (base == times_.end())
+        const auto& times = median_.empty() ? single_ : median_;
+        const auto base = times.find("torch_autograd");
+        if (base == times.end())
             return;
-        std::printf("\nspeed-up over LibTorch autograd (same run, single thread):\n");
-        for (const auto& [name, t] : times_)
+        std::printf("\nCPU-time speed-up over LibTorch autograd (same run, single thread):\n");
+        for (const auto& [name, t] : times)
             std::printf("  %-18s %6.2fx\n", name.c_str(), base->second / t);
     }
 
 private:
-    std::map<std::string, double> times_;
+    std::map<std::string, double> single_, median_;
 };
 
 }  // namespace
@@ -128,6 +132,7 @@ BENCHMARK(torch_autograd)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv)
 {
+    vita::keep_large_allocations_in_heap();  // see <vita/core/memory.hpp>
     benchmark::Initialize(&argc, argv);
     ratio_reporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);

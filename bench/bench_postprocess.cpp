@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <vita/backend/eigen.hpp>
+#include <vita/core/memory.hpp>
 #include <vita/backend/xtensor.hpp>
 #include <vita/pipeline/postprocess.hpp>
 #ifdef VITA_WITH_TORCH
@@ -155,6 +156,7 @@ public:
 
 int main(int argc, char** argv)
 {
+    vita::keep_large_allocations_in_heap();  // see <vita/core/memory.hpp>
 #ifdef VITA_WITH_TORCH
     at::set_num_threads(1);  // single thread: the fused loop is single-threaded too
 #endif

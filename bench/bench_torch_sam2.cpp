@@ -19,11 +19,11 @@
 #include <vector>
 
 #ifdef __GLIBC__
-#include <malloc.h>
 #endif
 
 #include <torch/torch.h>
 
+#include <vita/core/memory.hpp>
 #include <vita/nn/sam2/config.hpp>
 #include <vita/nn/sam2/image_encoder.hpp>
 #include <vita/nn/sam2/sam2_image_model.hpp>
@@ -181,13 +181,7 @@ BENCHMARK(BM_vita_sam2_bplus_decoder_512)->Arg(1)->Arg(2)->ArgName("threads")->U
 
 int main(int argc, char** argv)
 {
-#ifdef __GLIBC__
-    // glibc serves blocks above 128 KiB-32 MiB by mmap and returns them on free, so every large
-    // activation page-faults anew: at 512x512 that more than doubles the encoder's time. Keep
-    // them on the heap (the Python row gets the same settings through GLIBC_TUNABLES).
-    mallopt(M_MMAP_THRESHOLD, 256 << 20);
-    mallopt(M_TRIM_THRESHOLD, 512 << 20);
-#endif
+    vita::keep_large_allocations_in_heap();  // see <vita/core/memory.hpp>
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv))
         return 1;

@@ -15,7 +15,6 @@
 #include <vector>
 
 #ifdef __GLIBC__
-#include <malloc.h>
 #endif
 
 #include <CLI/CLI.hpp>
@@ -216,12 +215,6 @@ void run_batch(const pseudo_label_args& a, Labeler labeler, const vita::cv::pseu
 
 void run_pseudo_labels(const pseudo_label_args& a)
 {
-#ifdef __GLIBC__
-    // Keep freed image buffers in the heap: by default glibc maps and unmaps every buffer over
-    // 128 KiB, so each image pays its page faults again (a third of the time at 512x512).
-    mallopt(M_MMAP_THRESHOLD, 256 << 20);
-    mallopt(M_TRIM_THRESHOLD, 512 << 20);
-#endif
     vita::cv::pseudo_label_file_options files;
     files.depth_scale = a.depth_scale;
     files.format = a.format == "png16" ? vita::cv::risk_format::png16 : vita::cv::risk_format::npy;

@@ -7,12 +7,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include <vita/core/memory.hpp>
 #include <vita/version.hpp>
 
 #include "registry.hpp"
 
 int main(int argc, char** argv)
 {
+    vita::keep_large_allocations_in_heap();  // image-sized arrays: see <vita/core/memory.hpp>
     CLI::App app{"vita: reliable traversability estimation from a single RGB image"};
     app.set_version_flag("--version", vita::version_string);
     app.require_subcommand(1);
