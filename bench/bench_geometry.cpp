@@ -1,4 +1,4 @@
-// Geometric pseudo-labels (ViTA Sec. III-D) on one 512x512 image, one core: the plane fit, the
+// Geometric pseudo-labels (ViTA Sec. III-E) on one 512x512 image, one core: the plane fit, the
 // per-pixel pass (everything else: inverse depth, median, points, normals, both risks) and the
 // whole call; baseline in the same run: bench/bench_geometry.py, a vectorised NumPy version of
 // the same equations, run by /usr/bin/python3 (rows skipped when numpy is absent).

@@ -1,5 +1,5 @@
 """Baseline for bench/bench_geometry.cpp: a straightforward vectorised NumPy implementation of the
-geometric pseudo-labels of ViTA Sec. III-D, with the same conventions as vita's defaults
+geometric pseudo-labels of ViTA Sec. III-E, with the same conventions as vita's defaults
 (inverse depth, median normalisation, unit coordinates, central differences via np.gradient,
 least-squares plane by SVD over the traversable points, beta = 3).
 

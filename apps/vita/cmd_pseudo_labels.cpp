@@ -1,4 +1,4 @@
-// `vita pseudo-labels`: geometric pseudo-labels (ViTA Sec. III-D) for a folder of depth maps and
+// `vita pseudo-labels`: geometric pseudo-labels (ViTA Sec. III-E) for a folder of depth maps and
 // label masks: slope and elevation risk maps, a validity mask and optional preview panels.
 // Images are labelled in parallel, skipped when their outputs exist (every output is written
 // under a temporary name and renamed, so one that exists is complete), split with --shard i/n,
@@ -242,7 +242,7 @@ void add_pseudo_labels(CLI::App& parent)
     auto args = std::make_shared<pseudo_label_args>();
     auto* cmd = parent.add_subcommand(
         "pseudo-labels",
-        "Geometric pseudo-labels (ViTA Sec. III-D): slope and elevation risk from depth maps and traversable masks.\n"
+        "Geometric pseudo-labels (ViTA Sec. III-E): slope and elevation risk from depth maps and traversable masks.\n"
         "Writes <stem>_slope, <stem>_elevation (.npy float32 or 16-bit PNG of risk*65535), <stem>_valid.png and,\n"
         "with --preview, <stem>_preview.png. Resumable (existing outputs are skipped), sharded with --shard i/n.\n"
         "Conventions and their reasons: docs/geometry.md.");

@@ -162,7 +162,7 @@ void report_evaluation(const std::string& out, const std::vector<synth::split_pl
                        const std::vector<vita::app::scene_evaluation>& evaluations, const std::map<std::size_t, synth::sample>& sheet,
                        const std::map<std::size_t, vita::app::geometry_maps>& geometry)
 {
-    std::printf("\nGeometric pseudo-labels (vita::geometry, paper Sec. III-D) on the teacher depth vs the true geometry\n"
+    std::printf("\nGeometric pseudo-labels (vita::geometry, paper Sec. III-E) on the teacher depth vs the true geometry\n"
                 "(Spearman rho of risk vs truth; IoU of the top-risk pixels with the truly unsafe ones at the same rate)\n\n"
                 "%-18s %6s %10s %10s %10s %10s\n", "split", "scenes", "slope rho", "slope IoU", "elev rho", "elev IoU");
     json per_split = json::object(), scenes = json::array();

@@ -1,5 +1,5 @@
 #pragma once
-// `vita synth --evaluate`: the geometric pseudo-labels of vita::geometry (paper Sec. III-D) computed
+// `vita synth --evaluate`: the geometric pseudo-labels of vita::geometry (paper Sec. III-E) computed
 // on each scene's simulated teacher depth, scored against the world's true slope and height
 // above the local ground (vita/synth/agreement.hpp), and a figure like the paper's Fig. 3:
 // image, semantic label, slope risk, elevation risk and the fused traversability score.

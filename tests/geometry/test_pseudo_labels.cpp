@@ -1,4 +1,4 @@
-// Pseudo-labels on analytic scenes (paper Sec. III-D): each expected value is a closed form of the
+// Pseudo-labels on analytic scenes (paper Sec. III-E): each expected value is a closed form of the
 // scene, for both depth kinds and both element types.
 #include <catch2/catch.hpp>
 

@@ -3,7 +3,7 @@
 /// Projection policies: how a pixel (row r, column c) with normalised inverse depth d becomes the
 /// 3D point that normals, the ground plane and elevation are computed from.
 ///
-/// - `pseudo_3d` (the paper, Sec. III-D): \f$\mathbf{x}_{uv} = (u', v', d)\f$ "constructed from pixel
+/// - `pseudo_3d` (the paper, Sec. III-E): \f$\mathbf{x}_{uv} = (u', v', d)\f$ "constructed from pixel
 ///   coordinates and relative depth without camera intrinsics", with u', v' normalised by
 ///   `coordinates` (see below).
 /// - `pinhole` (beyond the paper, when intrinsics are known):

@@ -3,7 +3,7 @@
 /// What a depth map holds (depth or inverse depth) and the conversion to the inverse depth that
 /// the pseudo-label geometry works in.
 ///
-/// The pseudo-3D points of the paper (Sec. III-D, "Geometric Pseudo-label Generation") are
+/// The pseudo-3D points of the paper (Sec. III-E, "Geometric Pseudo-label Generation") are
 /// \f$\mathbf{x}_{uv} = (u, v, D_{uv})\f$ and the ground is a plane fitted to them. For a pinhole
 /// camera, any 3D plane \f$\mathbf{N}\cdot\mathbf{X} = e\f$ images to
 /// \f[ \frac{1}{z(u,v)} = \frac{1}{e}\,\mathbf{N}\cdot K^{-1}(u, v, 1)^\top, \f]

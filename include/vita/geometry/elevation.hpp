@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Elevation risk of one pixel (paper Sec. III-D, Eq. for \f$h_{uv}\f$ and \f$g^{\text{elev}}\f$).
+/// Elevation risk of one pixel (paper Sec. III-E, Eq. for \f$h_{uv}\f$ and \f$g^{\text{elev}}\f$).
 
 #include <limits>
 

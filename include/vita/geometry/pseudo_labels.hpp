@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Geometric pseudo-labels (paper Sec. III-D, "Geometric Pseudo-label Generation"): slope risk,
+/// Geometric pseudo-labels (paper Sec. III-E, "Geometric Pseudo-label Generation"): slope risk,
 /// elevation risk and a validity mask from a depth map and a traversable mask.
 ///
 /// Steps, for an (H, W) depth map and an (H, W) traversable mask:
@@ -29,7 +29,7 @@
 /// vita::geometry::pseudo_labeler<> labeler{vita::geometry::depth_kind::depth};
 /// auto labels = labeler(depth, traversable);   // labels.slope, labels.elevation, labels.valid: (H, W)
 /// @endcode
-/// Citation: the ViTA paper (this repository's shared/paper/ViTA.tex), Sec. III-D.
+/// Citation: the ViTA paper (this repository's shared/paper/ViTA.tex), Sec. III-E.
 
 #include <cstdint>
 #include <optional>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Slope risk of one pixel (paper Sec. III-D, Eq. for \f$g^{\text{slope}}\f$).
+/// Slope risk of one pixel (paper Sec. III-E, Eq. for \f$g^{\text{slope}}\f$).
 
 #include <cmath>
 

@@ -5,7 +5,7 @@
 /// predicted unsafe region with the true one.
 ///
 /// Pseudo risk maps are on their own scale (the paper's \f$g^{\text{slope}}\f$ and
-/// \f$g^{\text{elev}}\f$ of Sec. III-D are unitless), so both measures are invariant to monotone
+/// \f$g^{\text{elev}}\f$ of Sec. III-E are unitless), so both measures are invariant to monotone
 /// rescaling: Spearman's ρ, and the IoU at the matched rate, where the predicted unsafe region
 /// is the top-k risk pixels with k the number of truly unsafe pixels:
 /// \f[ \mathrm{IoU} = \frac{|\hat U \cap U|}{|\hat U \cup U|},\quad U = \{p : q(p) \ge q_{\max}\},\quad
