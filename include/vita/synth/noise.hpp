@@ -158,14 +158,15 @@ struct fbm_options
     double gain = 0.5;        ///< amplitude ratio between octaves, in (0, 1)
 };
 
-/// Fractal Brownian motion of gradient noise, normalised to [-1, 1]:
-/// \f[ f(x, y) = \frac{\sum_{k<K} g^k\, n_k(\lambda^k x, \lambda^k y)}{\sum_{k<K} g^k} \f]
-/// with \f$n_k\f$ gradient noise of seed `mix64(seed + k)`.
-inline double fbm(std::uint64_t seed, double x, double y, const fbm_options& o = {})
+namespace detail {
+
+/// \f$\sum_{k<K} g^k\, n_k(\lambda^k x, \lambda^k y) / \sum_{k<K} g^k\f$ for a noise `n(seed, x, y)`.
+template <class Noise>
+double fractal_sum(Noise noise, std::uint64_t seed, double x, double y, const fbm_options& o)
 {
     double sum = 0.0, norm = 0.0, amplitude = 1.0, frequency = 1.0;
     for (int k = 0; k < o.octaves; ++k) {
-        sum += amplitude * gradient_noise(mix64(seed + static_cast<std::uint64_t>(k)), x * frequency, y * frequency);
+        sum += amplitude * noise(mix64(seed + static_cast<std::uint64_t>(k)), x * frequency, y * frequency);
         norm += amplitude;
         amplitude *= o.gain;
         frequency *= o.lacunarity;
@@ -173,17 +174,20 @@ inline double fbm(std::uint64_t seed, double x, double y, const fbm_options& o =
     return sum / norm;
 }
 
+}  // namespace detail
+
+/// Fractal Brownian motion of gradient noise, normalised to [-1, 1]:
+/// \f[ f(x, y) = \frac{\sum_{k<K} g^k\, n_k(\lambda^k x, \lambda^k y)}{\sum_{k<K} g^k} \f]
+/// with \f$n_k\f$ gradient noise of seed `mix64(seed + k)`.
+inline double fbm(std::uint64_t seed, double x, double y, const fbm_options& o = {})
+{
+    return detail::fractal_sum([](std::uint64_t s, double u, double v) { return gradient_noise(s, u, v); }, seed, x, y, o);
+}
+
 /// The same sum over value noise (cheaper; used for textures).
 inline double fbm_value(std::uint64_t seed, double x, double y, const fbm_options& o = {})
 {
-    double sum = 0.0, norm = 0.0, amplitude = 1.0, frequency = 1.0;
-    for (int k = 0; k < o.octaves; ++k) {
-        sum += amplitude * value_noise(mix64(seed + static_cast<std::uint64_t>(k)), x * frequency, y * frequency);
-        norm += amplitude;
-        amplitude *= o.gain;
-        frequency *= o.lacunarity;
-    }
-    return sum / norm;
+    return detail::fractal_sum([](std::uint64_t s, double u, double v) { return value_noise(s, u, v); }, seed, x, y, o);
 }
 
 }  // namespace vita::synth
