@@ -1,8 +1,9 @@
 // The inference post-processing at the paper's resolution: 3 semantic + 2 geometric logit maps of
 // 512×512 (float) → P, variance, C, T, single-threaded. Rows: the generic algorithm on every
-// backend (the same source), a hand-written LibTorch eager baseline, and the fused two-pass host
-// loop. At the end the program prints the speed-up of the fused pass over LibTorch eager,
-// measured in this run (results: docs/performance.md, "Inference post-processing").
+// backend (the same source), a hand-written LibTorch eager baseline, the fused two-pass host loop
+// (with and without run-time instruction-set dispatch), and the memory floor: a loop that only
+// reads the inputs and writes the outputs. At the end the program prints the speed-ups measured in
+// this run (results: docs/performance.md, "Inference post-processing").
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include <vita/backend/eigen.hpp>
+#include <vita/core/isa.hpp>
 #include <vita/core/memory.hpp>
 #include <vita/backend/xtensor.hpp>
 #include <vita/pipeline/postprocess.hpp>
@@ -105,6 +107,48 @@ void fused_reuse(benchmark::State& state)
     state.SetItemsProcessed(state.iterations() * H * W);
 }
 
+/// The fused pass with the instruction set capped at the translation unit's baseline (SSE2 for
+/// plain x86-64): what run-time dispatch (<vita/core/isa.hpp>) adds.
+void fused_baseline_isa(benchmark::State& state)
+{
+    const vita::isa::scoped_limit baseline{vita::isa::level::baseline};
+    vita::pipeline::postprocess_result<std::vector<float>> out;
+    for (auto _ : state) {
+        out = post.fused(inputs().semantic.data(), inputs().geometric.data(), {K, H, W}, std::move(out));
+        benchmark::DoNotOptimize(out.traversability.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * H * W);
+}
+
+/// A lower bound for any implementation: read the 5 input maps once and write the 4 output maps
+/// once (one add per output value, vectorised for the widest instruction set), into recycled
+/// buffers. No post-processing can move less memory.
+void memory_floor(benchmark::State& state)
+{
+    const auto n = static_cast<std::size_t>(H * W);
+    std::vector<float> p(n), u(n), c(n), t(n);
+    for (auto _ : state) {
+        vita::isa::run([&]() VITA_INLINE_LAMBDA {
+            const float* __restrict s = inputs().semantic.data();
+            const float* __restrict g = inputs().geometric.data();
+            float* __restrict p_out = p.data();
+            float* __restrict u_out = u.data();
+            float* __restrict c_out = c.data();
+            float* __restrict t_out = t.data();
+            for (std::size_t i = 0; i < n; ++i) {
+                p_out[i] = s[i] + s[n + i];
+                u_out[i] = s[2 * n + i] + 1.f;
+                c_out[i] = g[i] + 1.f;
+                t_out[i] = g[n + i] + 1.f;
+            }
+        });
+        benchmark::DoNotOptimize(t.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * H * W);
+}
+
 #ifdef VITA_WITH_TORCH
 /// What a LibTorch user writes by hand: the same formulas as eager ATen calls.
 void torch_eager(benchmark::State& state)
@@ -133,6 +177,8 @@ BENCHMARK(torch_eager)->Name("postprocess/torch_eager")->Unit(benchmark::kMillis
 #endif
 BENCHMARK(fused)->Name("postprocess/fused/host")->Unit(benchmark::kMillisecond);
 BENCHMARK(fused_reuse)->Name("postprocess/fused/host_reused_buffers")->Unit(benchmark::kMillisecond);
+BENCHMARK(fused_baseline_isa)->Name("postprocess/fused/host_reused_buffers_baseline_isa")->Unit(benchmark::kMillisecond);
+BENCHMARK(memory_floor)->Name("floor/read_5_write_4_maps")->Unit(benchmark::kMillisecond);
 
 /// The console output, plus each benchmark's CPU time per iteration for the ratios (the median
 /// when repetitions are asked for). CPU time, because every row is single-threaded and the
@@ -169,6 +215,16 @@ int main(int argc, char** argv)
                                      "postprocess/generic/xtensor"})
             if (const auto f = s.find(fast), b = s.find(baseline); f != s.end() && b != s.end())
                 std::printf("speed-up of %-38s over %-28s %6.1fx\n", fast, baseline, b->second / f->second);
+    const auto ratio = [&](const char* a, const char* b, const char* what) {
+        if (const auto x = s.find(a), y = s.find(b); x != s.end() && y != s.end())
+            std::printf("%-86s %6.1fx\n", what, x->second / y->second);
+    };
+    ratio("postprocess/fused/host_reused_buffers_baseline_isa", "postprocess/fused/host_reused_buffers",
+          "speed-up of run-time dispatch (baseline instruction set / best)");
+    ratio("postprocess/fused/host_reused_buffers", "floor/read_5_write_4_maps",
+          "fused pass / memory floor (1 = it moves its data at the speed of a copy)");
+    ratio("postprocess/torch_eager", "floor/read_5_write_4_maps",
+          "largest speed-up over torch_eager that any implementation can reach (torch_eager / floor)");
     benchmark::Shutdown();
     return 0;
 }

@@ -2,6 +2,7 @@
 // against the library's, and element-wise policies giving the scalar backend's values.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -29,7 +30,8 @@ TEMPLATE_TEST_CASE("the branch-free exponential and sigmoid match the library's"
     const double range = std::is_same_v<T, float> ? 87.0 : 700.0;
     const auto x = vita::test::uniform<T>(8 * 200, -range, range, 71);
     for (std::size_t i = 0; i < x.size(); i += 8) {
-        const auto in = vita::pipeline::detail::load<V>(x.data() + i);
+        V in;
+        std::copy_n(x.data() + i, 8, in.v.begin());
         const V e = lanes_backend::exp(in), s = lanes_backend::sigmoid(in), ls = lanes_backend::log_sigmoid(in);
         for (int j = 0; j < 8; ++j) {
             const T v = x[i + j];

@@ -89,19 +89,25 @@ TEMPLATE_LIST_TEST_CASE("the post-processing matches a double reference on every
 TEMPLATE_TEST_CASE("the fused host pass equals the generic post-processing", "[pipeline][fused]", float, double)
 {
     const double tol = vita::test::tolerance<TestType>();
-    const std::int64_t images = 3, h = 16, w = 24;
+    // 37 × 41 = 1517 pixels: two full chunks of the fused pass 1 and a partial one
+    const std::int64_t images = 3, h = 37, w = 41;
+    static_assert(vita::pipeline::postprocess<>::chunk_pixels == 512, "the sizes above are chosen for 512");
     const auto sem = vita::test::uniform<TestType>(images * 3 * h * w, -8, 8, 63);
     const auto geo = vita::test::uniform<TestType>(images * 2 * h * w, -8, 8, 64);
     using eigen = vita::test::eigen_maker<TestType>;
 
     auto check = [&](const auto& post, const char* what) {
         const auto generic = post(eigen::template make<4>(sem, {images, 3, h, w}), eigen::template make<4>(geo, {images, 2, h, w}));
-        const auto fused = post.fused(sem.data(), geo.data(), {images, 3, h, w});
-        INFO(what);
-        require_all_close(as_double(fused.probability), host(generic.probability), tol, "P");
-        require_all_close(as_double(fused.uncertainty), host(generic.uncertainty), tol, "u");
-        require_all_close(as_double(fused.confidence), host(generic.confidence), tol, "C");
-        require_all_close(as_double(fused.traversability), host(generic.traversability), tol, "T");
+        // every instruction-set copy of the fused loops that this CPU can run
+        for (const auto level : {vita::isa::level::baseline, vita::isa::level::avx2, vita::isa::level::avx512}) {
+            const vita::isa::scoped_limit limit{level};
+            const auto fused = post.fused(sem.data(), geo.data(), {images, 3, h, w});
+            INFO(what << ", instruction set " << vita::isa::to_string(vita::isa::active()));
+            require_all_close(as_double(fused.probability), host(generic.probability), tol, "P");
+            require_all_close(as_double(fused.uncertainty), host(generic.uncertainty), tol, "u");
+            require_all_close(as_double(fused.confidence), host(generic.confidence), tol, "C");
+            require_all_close(as_double(fused.traversability), host(generic.traversability), tol, "T");
+        }
     };
     check(vita::pipeline::postprocess<>{}, "paper");
     check(vita::pipeline::postprocess<vita::uncertainty::entropy, vita::fusion::min_of_factors>{}, "entropy + min");
@@ -148,4 +154,17 @@ TEST_CASE("the fused pass rejects bad input naming the argument", "[pipeline][er
     geo[6] = std::numeric_limits<float>::infinity();
     REQUIRE_THROWS_WITH(post.fused(sem.data(), geo.data(), {3, 2, 2}),
                         Catch::Contains("'geometric_logits'") && Catch::Contains("flat index 6"));
+    geo[6] = 0;
+    // a NaN in the second image of a batch: the index counts from the start of the batch
+    std::vector<float> sem2(2 * 3 * 4, 0.f), geo2(2 * 2 * 4, 0.f);
+    sem2[12 + 7] = std::numeric_limits<float>::quiet_NaN();
+    REQUIRE_THROWS_WITH(post.fused(sem2.data(), geo2.data(), {2, 3, 2, 2}),
+                        Catch::Contains("'semantic_logits'") && Catch::Contains("flat index 19"));
+    // the policies' parameters are checked once per call, before the loops
+    vita::pipeline::postprocess<> bad_alpha;
+    bad_alpha.confidence.alpha = 1.5;
+    REQUIRE_THROWS_WITH(bad_alpha.fused(sem.data(), geo.data(), {3, 2, 2}), Catch::Contains("'alpha'"));
+    vita::pipeline::postprocess<> bad_eps;
+    bad_eps.normalize.eps = 0;
+    REQUIRE_THROWS_WITH(bad_eps.fused(sem.data(), geo.data(), {3, 2, 2}), Catch::Contains("'eps'"));
 }

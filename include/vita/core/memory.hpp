@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Process-wide allocator tuning for programs that build vita's arrays at image size.
+/// Process-wide allocator tuning for programs that build vita's arrays at image size, and scratch
+/// buffers that skip the zero-filling of `std::vector`.
 ///
 /// glibc serves every block above its mmap threshold (128 KiB, raised dynamically up to 32 MiB)
 /// with mmap and gives it back with munmap on free, so each fresh array of a 512×512 image pays its
@@ -15,6 +16,7 @@
 /// @endcode
 
 #include <cstddef>
+#include <memory>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -36,6 +38,15 @@ inline bool keep_large_allocations_in_heap(std::size_t mmap_threshold = std::siz
     (void)trim_threshold;
     return false;
 #endif
+}
+
+/// An array of `n` default-initialised T (for arithmetic T: indeterminate values, no zero fill;
+/// C++20's `std::make_unique_for_overwrite`), for scratch that is written before it is read.
+/// A zero fill of the five scratch maps of a 512×512 pseudo-label pass costs as much as its median.
+template <class T>
+std::unique_ptr<T[]> make_buffer_for_overwrite(std::size_t n)
+{
+    return std::unique_ptr<T[]>(new T[n]);
 }
 
 }  // namespace vita

@@ -45,8 +45,14 @@ struct weighted_geometric_mean
     template <class C, class P, class S, class E>
     auto operator()(const C& confidence, const P& p, const S& r_slope, const E& r_elev) const
     {
-        using B = backend_for_t<C>;
         detail::check_factors(confidence, p, r_slope, r_elev);
+        check();
+        return formula(confidence, p, r_slope, r_elev);
+    }
+
+    /// Throws `vita::argument_error` unless the weights are finite, >= 0 and not all 0.
+    void check() const
+    {
         const double total = confidence_weight + semantic_weight + slope_weight + elevation_weight;
         if (!(confidence_weight >= 0 && semantic_weight >= 0 && slope_weight >= 0 && elevation_weight >= 0 &&
               total > 0 && std::isfinite(total)))
@@ -54,6 +60,14 @@ struct weighted_geometric_mean
                                  "'elevation_weight' are " + std::to_string(confidence_weight) + ", " +
                                  std::to_string(semantic_weight) + ", " + std::to_string(slope_weight) + ", " +
                                  std::to_string(elevation_weight) + " but must be finite, >= 0 and not all 0");
+    }
+
+    /// The formula without the checks (for a caller that ran `check()` once on same-shape factors).
+    template <class C, class P, class S, class E>
+    auto formula(const C& confidence, const P& p, const S& r_slope, const E& r_elev) const
+    {
+        using B = backend_for_t<C>;
+        const double total = confidence_weight + semantic_weight + slope_weight + elevation_weight;
         const auto semantic = B::mul(B::pow(confidence, confidence_weight / total), B::pow(p, semantic_weight / total));
         const auto geometric = B::mul(B::pow(B::sub(1.0, r_slope), slope_weight / total),
                                       B::pow(B::sub(1.0, r_elev), elevation_weight / total));

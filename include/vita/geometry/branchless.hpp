@@ -12,36 +12,17 @@
 #include <cstring>
 #include <type_traits>
 
+#include <vita/core/bits.hpp>
+#include <vita/core/exp.hpp>
 #include <vita/geometry/vec3.hpp>
 
 namespace vita::geometry::detail {
 
-template <class T>
-using uint_of_t = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
-
-template <class T>
-[[gnu::always_inline]] inline uint_of_t<T> to_bits(T x)
-{
-    uint_of_t<T> b;
-    std::memcpy(&b, &x, sizeof b);
-    return b;
-}
-
-template <class T>
-[[gnu::always_inline]] inline T from_bits(uint_of_t<T> b)
-{
-    T x;
-    std::memcpy(&x, &b, sizeof x);
-    return x;
-}
-
-/// `c ? a : b` as a bit-mask blend of two evaluated values (never compiled to a branch).
-template <class T>
-[[gnu::always_inline]] inline T blend(bool c, T a, T b)
-{
-    const uint_of_t<T> m = uint_of_t<T>(0) - uint_of_t<T>(c);
-    return from_bits<T>((to_bits(a) & m) | (to_bits(b) & ~m));
-}
+using vita::detail::blend;
+using vita::detail::from_bits;
+using vita::detail::is_finite;
+using vita::detail::to_bits;
+using vita::detail::uint_of_t;
 
 template <class T>
 [[gnu::always_inline]] inline basic_vec3<T> blend(bool c, const basic_vec3<T>& a, const basic_vec3<T>& b)
@@ -74,32 +55,14 @@ template <class T>
     return y;
 }
 
-/// 1 − e^{−x} for x ≥ 0, to a few ulp of 1: the Taylor series x − x²/2 + x³/6 below 10⁻³ (error
-/// < x⁴/24 < 5·10⁻¹⁴, keeping the relative accuracy of tiny risks), else 1 − 2^k·p(r) with
-/// x = −(k ln 2 + r), |r| ≤ ln 2 / 2, p the Taylor polynomial of e^r to degree 12 (double) or 7
-/// (float). x is clamped at 708 (double) or 87 (float), where the result is 1 to the last digit.
+/// 1 − e^{−x} for x ≥ 0: the Taylor series x − x²/2 + x³/6 below 10⁻³ (error < x⁴/24 < 5·10⁻¹⁴,
+/// keeping the relative accuracy of tiny risks), else 1 − e^{−x} with the branch-free exponential
+/// of <vita/core/exp.hpp> (about 1 ulp of e^{−x}; e^{−x} saturates to 0 far below 1's last digit).
 template <class T>
 [[gnu::always_inline]] inline T one_minus_exp_neg(T x)
 {
-    constexpr bool is_double = std::is_same_v<T, double>;
-    constexpr T largest = is_double ? T(708) : T(87);
-    constexpr T ln2_hi = is_double ? T(6.93147180369123816490e-01) : T(0.693145751953125);
-    constexpr T ln2_lo = is_double ? T(1.90821492927058770002e-10) : T(1.428606765330187045e-06);
-    constexpr T exponent_magic = is_double ? T(4503599627371519.0) : T(8388735.0);  // 2^mantissa + bias
-    constexpr int mantissa_bits = is_double ? 52 : 23;
     const T small = x * (T(1) - x * (T(0.5) - x * T(1.0 / 6)));
-    const T y = -blend(x > largest, largest, x);
-    const T k = static_cast<T>(static_cast<std::int32_t>(y * T(1.4426950408889634) - T(0.5)));  // round(y / ln 2)
-    const T r = (y - k * ln2_hi) - k * ln2_lo;
-    T p;
-    if constexpr (is_double)
-        p = 1 + r * (1 + r * (1. / 2 + r * (1. / 6 + r * (1. / 24 + r * (1. / 120 + r * (1. / 720 + r * (1. / 5040 +
-            r * (1. / 40320 + r * (1. / 362880 + r * (1. / 3628800 + r * (1. / 39916800 + r * (1. / 479001600))))))))))));
-    else
-        p = 1 + r * (1 + r * (0.5f + r * (1.f / 6 + r * (1.f / 24 + r * (1.f / 120 + r * (1.f / 720 + r * (1.f / 5040)))))));
-    // 2^k from its bit pattern: the mantissa of k + 2^mantissa + bias holds the integer k + bias
-    const T scale = from_bits<T>(to_bits(k + exponent_magic) << mantissa_bits);
-    return blend(x < T(1e-3), small, T(1) - p * scale);
+    return blend(x < T(1e-3), small, T(1) - vita::detail::exp_no_libm(-x));
 }
 
 }  // namespace vita::geometry::detail

@@ -17,8 +17,10 @@
 #include <vita/backend/scalar.hpp>
 #include <vita/core/check.hpp>
 #include <vita/core/error.hpp>
+#include <vita/core/isa.hpp>
 #include <vita/core/shape.hpp>
 #include <vita/fusion/conservative_product.hpp>
+#include <vita/pipeline/detail/checked_once.hpp>
 #include <vita/pipeline/detail/lanes.hpp>
 #include <vita/uncertainty/confidence.hpp>
 #include <vita/uncertainty/moments.hpp>
@@ -74,9 +76,9 @@ inline void check_geometric(const shape_t& geometric, const shape_t& semantic, i
 /// - `operator()` runs on any backend (Eigen, xtensor, LibTorch with autograd, ...).
 /// - `fused` runs on contiguous row-major host memory (an Eigen `Tensor`/`TensorMap`'s `data()`, an
 ///   `xt::xarray`'s `data()`, a raw buffer) in two passes over the pixels: the first computes P and
-///   u and the per-image maximum, the second C and T. It calls the same policy objects on lanes
-///   of 64 bytes of pixels and, for the remainder, on single pixels through the scalar backend,
-///   so it agrees with `operator()` to rounding.
+///   u and the per-image maximum, the second C and T. It calls the same policy objects pixel by
+///   pixel in loops that are vectorised for the CPU's widest instruction set, so it agrees with
+///   `operator()` to rounding.
 ///
 /// @code
 /// vita::pipeline::postprocess<> post;                       // the paper's configuration
@@ -113,9 +115,12 @@ struct postprocess
     ///
     /// `semantic_logits` holds numel(`semantic_shape`) values, (K, H, W) or (B, K, H, W);
     /// `geometric_logits` holds the matching (2, H, W) or (B, 2, H, W) values. Returns the four
-    /// maps as row-major vectors of B·H·W values. T is float or double. The pixels go through the
-    /// policies 64 bytes at a time (16 floats or 8 doubles, see <vita/pipeline/detail/lanes.hpp>),
-    /// the remainder one by one through the scalar backend.
+    /// maps as row-major vectors of B·H·W values. T is float or double. The policies are called
+    /// pixel by pixel on one-lane values (<vita/pipeline/detail/lanes.hpp>, whose exponential
+    /// vectorises) inside plain loops that the compiler vectorises across pixels, compiled for the
+    /// widest instruction set of the CPU (<vita/core/isa.hpp>). Pass 1 goes through the image in
+    /// chunks of `chunk_pixels`: σ of each hypothesis, then P, p_var, u and the running maximum
+    /// of u; pass 2 computes C and T.
     ///
     /// `reuse` recycles the vectors of an earlier result (value in, value out): in a loop over
     /// frames, `out = post.fused(sem, geo, shape, std::move(out));` allocates nothing after the
@@ -126,7 +131,6 @@ struct postprocess
                                              postprocess_result<std::vector<T>> reuse = {}) const
     {
         static_assert(std::is_floating_point_v<T>, "vita: fused post-processing needs float or double logits");
-        using V = detail::lanes<T, 64 / sizeof(T)>;
         const int axis = uncertainty::detail::hypothesis_axis(semantic_shape, "semantic_logits");
         check_arg(semantic_logits != nullptr, "semantic_logits", "is a null pointer");
         check_arg(geometric_logits != nullptr, "geometric_logits", "is a null pointer");
@@ -137,27 +141,31 @@ struct postprocess
         postprocess_result<std::vector<T>> out = std::move(reuse);
         for (auto* map : {&out.probability, &out.uncertainty, &out.confidence, &out.traversability})
             map->resize(n);  // every value is written below
-        std::vector<V> p_lanes(static_cast<std::size_t>(k_count));
-        std::vector<T> p_scalar(static_cast<std::size_t>(k_count));
+        std::vector<T> scratch(static_cast<std::size_t>((k_count + 1) * chunk_pixels));
+        detail::check_policy(measure);  // once here, then the unchecked formulas per pixel
+        normalize.check();
+        detail::check_policy(confidence);
+        detail::check_policy(fuse);
 
         for (std::int64_t b = 0; b < images; ++b) {
             const fused_image<T> im{semantic_logits + b * k_count * pixels,  geometric_logits + b * 2 * pixels,
-                                    b, k_count, pixels,
+                                    k_count, pixels,
                                     out.probability.data() + b * pixels,  out.uncertainty.data() + b * pixels,
                                     out.confidence.data() + b * pixels,   out.traversability.data() + b * pixels};
-            const std::int64_t body = pixels - pixels % detail::width_v<V>;
-            T u_max = std::numeric_limits<T>::lowest();
-            for (std::int64_t i = 0; i < body; i += detail::width_v<V>)
-                u_max = std::max(u_max, first_pass(im, i, p_lanes));
-            for (std::int64_t i = body; i < pixels; ++i)
-                u_max = std::max(u_max, first_pass(im, i, p_scalar));
-            for (std::int64_t i = 0; i < body; i += detail::width_v<V>)
-                second_pass<V>(im, i, u_max);
-            for (std::int64_t i = body; i < pixels; ++i)
-                second_pass<T>(im, i, u_max);
+            bool finite = true;
+            T u_max = T(0);
+            isa::run([&]() VITA_INLINE_LAMBDA { finite = first_pass(im, scratch.data(), u_max); });
+            if (!finite)
+                throw_not_finite("semantic_logits", im.semantic, k_count * pixels, b * k_count * pixels);
+            isa::run([&]() VITA_INLINE_LAMBDA { finite = second_pass(im, u_max); });
+            if (!finite)
+                throw_not_finite("geometric_logits", im.geometric, 2 * pixels, b * 2 * pixels);
         }
         return out;
     }
+
+    /// Pixels per chunk of the fused pass 1 (its K + 1 scratch rows stay in the L1 cache).
+    static constexpr std::int64_t chunk_pixels = 512;
 
 private:
     /// One image of the fused pass: its inputs and outputs.
@@ -166,63 +174,89 @@ private:
     {
         const T* semantic;
         const T* geometric;
-        std::int64_t index, k_count, pixels;
+        std::int64_t k_count, pixels;
         T *probability, *uncertainty, *confidence, *traversability;
     };
 
-    /// P and u of the pixels at i (one V's worth); returns their largest u.
-    template <class T, class V>
-    T first_pass(const fused_image<T>& im, std::int64_t i, std::vector<V>& p) const
-    {
-        using L = backend_for_t<V>;
-        bool finite = true;
-        for (std::int64_t k = 0; k < im.k_count; ++k) {
-            const V logit = detail::load<V>(im.semantic + k * im.pixels + i);
-            finite &= L::all_finite(logit);
-            p[k] = L::sigmoid(logit);
-        }
-        if (!finite)
-            throw_not_finite("semantic_logits", im.semantic, im.k_count, im.pixels, i, detail::width_v<V>,
-                             im.index * im.k_count * im.pixels);
-        V sum = p[0];
-        for (std::int64_t k = 1; k < im.k_count; ++k)
-            sum = L::add(sum, p[k]);
-        const V mean = L::div(sum, static_cast<double>(im.k_count));
-        V squares = L::square(L::sub(p[0], mean));
-        for (std::int64_t k = 1; k < im.k_count; ++k)
-            squares = L::add(squares, L::square(L::sub(p[k], mean)));
-        const V u = measure(mean, L::div(squares, static_cast<double>(im.k_count)));
-        detail::store(im.probability + i, mean);
-        detail::store(im.uncertainty + i, u);
-        return detail::max_lane(u);
-    }
-
-    /// C and T of the pixels at i, given the image's largest u.
-    template <class V, class T>
-    void second_pass(const fused_image<T>& im, std::int64_t i, T u_max) const
-    {
-        using L = backend_for_t<V>;
-        const V g_slope = detail::load<V>(im.geometric + i), g_elev = detail::load<V>(im.geometric + im.pixels + i);
-        if (!L::all_finite(g_slope) || !L::all_finite(g_elev))
-            throw_not_finite("geometric_logits", im.geometric, 2, im.pixels, i, detail::width_v<V>,
-                             im.index * 2 * im.pixels);
-        const V u = detail::load<V>(im.uncertainty + i);
-        const V c = confidence(normalize.apply(u, L::full_like(u, u_max)));
-        detail::store(im.confidence + i, c);
-        detail::store(im.traversability + i,
-                      fuse(c, detail::load<V>(im.probability + i), L::sigmoid(g_slope), L::sigmoid(g_elev)));
-    }
-
-    /// Throws naming the first non-finite value among `channels` × `width` values at i.
+    /// Pass 1 over one image: P and u of every pixel, and the largest u; false when a semantic
+    /// logit is NaN or Inf (then the outputs are unspecified). `scratch` holds (K + 1) chunks.
     template <class T>
-    [[noreturn]] static void throw_not_finite(const char* name, const T* base, std::int64_t channels,
-                                              std::int64_t pixels, std::int64_t i, int width, std::int64_t offset)
+    VITA_INLINE bool first_pass(const fused_image<T>& im, T* __restrict scratch, T& u_max) const
     {
-        std::int64_t index = -1;
-        for (std::int64_t k = 0; k < channels && index < 0; ++k)
-            for (int j = 0; j < width && index < 0; ++j)
-                if (!std::isfinite(base[k * pixels + i + j]))
-                    index = k * pixels + i + j;
+        using V = detail::lanes<T, 1>;
+        using L = detail::lanes_backend;
+        const T k_count = static_cast<T>(im.k_count);
+        detail::ordered_key_t<T> key_max = detail::ordered_key(std::numeric_limits<T>::lowest());
+        detail::bits_t<T> bad = 0;
+        for (std::int64_t i0 = 0; i0 < im.pixels; i0 += chunk_pixels) {
+            const std::int64_t c = std::min(chunk_pixels, im.pixels - i0);
+            T* __restrict squares = scratch + im.k_count * chunk_pixels;
+            T* __restrict mean = im.probability + i0;
+            T* __restrict u = im.uncertainty + i0;
+            for (std::int64_t k = 0; k < im.k_count; ++k) {
+                const T* __restrict logit = im.semantic + k * im.pixels + i0;
+                T* __restrict p = scratch + k * chunk_pixels;
+                for (std::int64_t j = 0; j < c; ++j) {
+                    bad |= detail::non_finite_bits(logit[j]);
+                    p[j] = L::sigmoid(V{{logit[j]}}).v[0];
+                }
+            }
+            // P = (Σ_k p_k) / K and p_var = (Σ_k (p_k − P)²) / K, summed in k order as the generic path
+            for (std::int64_t j = 0; j < c; ++j)
+                mean[j] = scratch[j];
+            for (std::int64_t k = 1; k < im.k_count; ++k)
+                for (std::int64_t j = 0; j < c; ++j)
+                    mean[j] += scratch[k * chunk_pixels + j];
+            for (std::int64_t j = 0; j < c; ++j) {
+                mean[j] /= k_count;
+                squares[j] = T(0);
+            }
+            for (std::int64_t k = 0; k < im.k_count; ++k)
+                for (std::int64_t j = 0; j < c; ++j) {
+                    const T d = scratch[k * chunk_pixels + j] - mean[j];
+                    squares[j] += d * d;
+                }
+            for (std::int64_t j = 0; j < c; ++j) {
+                u[j] = detail::policy_formula(measure, V{{mean[j]}}, V{{squares[j] / k_count}}).v[0];
+                key_max = std::max(key_max, detail::ordered_key(u[j]));
+            }
+        }
+        u_max = detail::from_ordered_key<T>(key_max);
+        return bad == 0;
+    }
+
+    /// Pass 2 over one image: C and T from P, u and the geometric logits; false when a geometric
+    /// logit is NaN or Inf.
+    template <class T>
+    VITA_INLINE bool second_pass(const fused_image<T>& im, T u_max) const
+    {
+        using V = detail::lanes<T, 1>;
+        using L = detail::lanes_backend;
+        const T* __restrict g_slope = im.geometric;
+        const T* __restrict g_elev = im.geometric + im.pixels;
+        const T* __restrict u = im.uncertainty;
+        const T* __restrict p = im.probability;
+        T* __restrict confidence_out = im.confidence;
+        T* __restrict traversability_out = im.traversability;
+        const V image_max{{u_max}};
+        detail::bits_t<T> bad = 0;
+        for (std::int64_t i = 0; i < im.pixels; ++i) {
+            bad |= detail::non_finite_bits(g_slope[i]) | detail::non_finite_bits(g_elev[i]);
+            const V c = detail::policy_formula(confidence, normalize.formula(V{{u[i]}}, image_max));
+            confidence_out[i] = c.v[0];
+            traversability_out[i] =
+                detail::policy_formula(fuse, c, V{{p[i]}}, L::sigmoid(V{{g_slope[i]}}), L::sigmoid(V{{g_elev[i]}})).v[0];
+        }
+        return bad == 0;
+    }
+
+    /// Throws naming the first NaN or Inf among the `count` values at `base` (flat index + `offset`).
+    template <class T>
+    [[noreturn]] static void throw_not_finite(const char* name, const T* base, std::int64_t count, std::int64_t offset)
+    {
+        std::int64_t index = 0;
+        while (index + 1 < count && std::isfinite(base[index]))
+            ++index;
         throw argument_error("argument '" + std::string(name) + "' has a NaN or Inf value at flat index " +
                              std::to_string(offset + index) + "; expected finite values");
     }

@@ -33,9 +33,22 @@ struct confidence
     template <class Normalized>
     auto operator()(const Normalized& normalized) const
     {
-        using B = backend_for_t<Normalized>;
+        check();
+        return formula(normalized);
+    }
+
+    /// Throws `vita::argument_error` unless α ∈ [0, 1].
+    void check() const
+    {
         if (!(alpha >= 0 && alpha <= 1))
             throw argument_error("argument 'alpha' is " + std::to_string(alpha) + " but must be in [0, 1]");
+    }
+
+    /// The formula without the parameter check (for a caller that ran `check()` once).
+    template <class Normalized>
+    auto formula(const Normalized& normalized) const
+    {
+        using B = backend_for_t<Normalized>;
         return B::sub(1.0, B::mul(normalized, alpha));
     }
 };

@@ -24,8 +24,9 @@ namespace vita::uncertainty {
 /// Shapes: `u` is (H, W) (one image) or (B, H, W); returns the same shape. Throws
 /// `vita::shape_error` for another rank and `vita::argument_error` for eps <= 0.
 ///
-/// `apply(u, image_max)` is the element-wise part, for a caller that already holds the maximum
-/// (the fused pass of <vita/pipeline/postprocess.hpp> calls it on scalars).
+/// `apply(u, image_max)` is the element-wise part, for a caller that already holds the maximum;
+/// `check()` and `formula(u, image_max)` split it into the parameter check and the arithmetic
+/// (the fused pass of <vita/pipeline/postprocess.hpp> checks once and calls `formula` per pixel).
 ///
 /// @code
 /// auto v = vita::uncertainty::per_image_max{}(u);            // (B, H, W) → (B, H, W)
@@ -38,8 +39,18 @@ struct per_image_max
     template <class U, class M>
     auto apply(const U& u, const M& image_max) const
     {
+        check();
+        return formula(u, image_max);
+    }
+
+    /// Throws `vita::argument_error` unless ε > 0.
+    void check() const { check_greater(eps, 0, "eps"); }
+
+    /// `apply` without the parameter check (for a caller that ran `check()` once).
+    template <class U, class M>
+    auto formula(const U& u, const M& image_max) const
+    {
         using B = backend_for_t<U>;
-        check_greater(eps, 0, "eps");
         return B::div(u, B::add(image_max, eps));
     }
 

@@ -1,21 +1,24 @@
 #pragma once
 /// @file
-/// A fixed number of pixels processed together: the value type `lanes<T, N>` and its backend,
-/// which the fused post-processing uses for the body of its loops (the scalar backend takes the
-/// remainder). Every element-wise primitive is a loop over the N lanes that the compiler
-/// vectorises; `exp` and `sigmoid` use a branch-free exponential (Cephes' range reduction and
-/// polynomial, about 1 ulp) instead of the library call, which GCC does not vectorise without
-/// -ffast-math. Any element-wise policy written with `B::` primitives runs on it unchanged. Not
-/// part of the public API.
+/// Values of N pixels for the fused post-processing: the value type `lanes<T, N>` and its
+/// backend, on which any element-wise policy written with `B::` primitives runs unchanged. The
+/// fused pass uses `lanes<T, 1>` inside plain loops over pixels, which the compiler vectorises
+/// across pixels; for that every primitive is plain inline arithmetic, and `exp` and `sigmoid`
+/// use a branch-free exponential (Cephes' range reduction and polynomial, about 1 ulp) instead of
+/// the library call, which GCC does not vectorise without -ffast-math. Also the bit-level helpers
+/// of the fused pass (finiteness, an integer key for maxima). Not part of the public API.
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <type_traits>
 
 #include <vita/backend/backend.hpp>
+#include <vita/core/bits.hpp>
+#include <vita/core/exp.hpp>
 #include <vita/core/error.hpp>
 #include <vita/core/shape.hpp>
 #include <vita/fusion/detail/check_factors.hpp>
@@ -30,73 +33,43 @@ struct lanes
     std::array<T, N> v;
 };
 
-/// The unsigned integer of T's size, for bit-level operations that vectorise without floating-point
-/// comparisons (which -ftrapping-math, GCC's default, keeps out of vectorised loops).
+using vita::detail::from_bits;
+using vita::detail::is_finite;
+using vita::detail::to_bits;
 template <class T>
-using bits_t = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+using bits_t = vita::detail::uint_of_t<T>;
 
+/// 1 if x is NaN or ±Inf, else 0: OR it over a loop (an integer reduction), test once after.
 template <class T>
-inline bits_t<T> to_bits(T x)
+inline bits_t<T> non_finite_bits(T x)
 {
-    bits_t<T> b;
-    std::memcpy(&b, &x, sizeof x);
-    return b;
+    return bits_t<T>(!is_finite(x));
 }
 
+/// The signed integer of T's size.
 template <class T>
-inline T from_bits(bits_t<T> b)
+using ordered_key_t = std::make_signed_t<bits_t<T>>;
+
+/// A signed integer that orders like x for every non-NaN x (−0 just below +0): the bits, with the
+/// magnitude bits flipped for negative x. A maximum over keys is an integer reduction, which
+/// compilers vectorise without -ffast-math (a floating-point max reduction they do not).
+template <class T>
+inline ordered_key_t<T> ordered_key(T x)
 {
-    T x;
-    std::memcpy(&x, &b, sizeof x);
-    return x;
+    const auto s = static_cast<ordered_key_t<T>>(to_bits(x));
+    constexpr auto magnitude = std::numeric_limits<ordered_key_t<T>>::max();
+    return s ^ ((s >> (8 * sizeof(T) - 1)) & magnitude);
 }
 
-/// True unless x is NaN or ±Inf (all exponent bits set), from the bits.
+/// The inverse of `ordered_key`.
 template <class T>
-inline bool finite_bits(T x)
+inline T from_ordered_key(ordered_key_t<T> key)
 {
-    constexpr bits_t<T> exponent = sizeof(T) == 4 ? bits_t<T>(0x7f800000u) : bits_t<T>(0x7ff0000000000000ull);
-    return (to_bits(x) & exponent) != exponent;
+    constexpr auto magnitude = std::numeric_limits<ordered_key_t<T>>::max();
+    return from_bits<T>(static_cast<bits_t<T>>(key ^ ((key >> (8 * sizeof(T) - 1)) & magnitude)));
 }
 
-/// e^x without a library call, vectorisable: x = n ln 2 + r, |r| <= ln 2 / 2, then Cephes'
-/// polynomial (float) or Padé form (double) of e^r, scaled by 2^n built in the exponent bits.
-/// |x| is clamped to 88.37 (float) or 708.3 (double) by an integer min on its bits: large results
-/// saturate (about 2.5e38 or 1e308) instead of overflowing, float results below about 1e-38 are 0
-/// and double ones stop at about 1e-308; within that range the relative error is about 1 ulp.
-/// NaN is not propagated (it is clamped like a large |x|): the fused pass checks its inputs first.
-template <class T>
-inline T exp_no_libm(T x)
-{
-    constexpr T limit = sizeof(T) == 4 ? T(88.37) : T(708.3);
-    const T magnitude = from_bits<T>(std::min(to_bits(std::abs(x)), to_bits(limit)));  // |x| >= 0: bits are ordered
-    x = std::copysign(magnitude, x);
-    if constexpr (std::is_same_v<T, float>) {
-        const float z = x * 1.44269504088896341f;
-        const auto n = static_cast<std::int32_t>(z + std::copysign(0.5f, z));
-        const float fn = static_cast<float>(n);
-        const float r = (x - fn * 0.693359375f) - fn * -2.12194440e-4f;
-        float y = 1.9875691500e-4f;
-        y = y * r + 1.3981999507e-3f;
-        y = y * r + 8.3334519073e-3f;
-        y = y * r + 4.1665795894e-2f;
-        y = y * r + 1.6666665459e-1f;
-        y = y * r + 5.0000001201e-1f;
-        y = y * (r * r) + r + 1.0f;
-        return y * from_bits<float>(static_cast<std::uint32_t>(n + 127) << 23);  // n = −127 gives 0
-    } else {
-        static_assert(std::is_same_v<T, double>, "vita: lanes hold float or double");
-        const double z = x * 1.4426950408889634074;
-        const auto n = static_cast<std::int64_t>(z + std::copysign(0.5, z));
-        const double fn = static_cast<double>(n);
-        const double r = (x - fn * 6.93145751953125e-1) - fn * 1.42860682030941723212e-6;
-        const double rr = r * r;
-        const double p = r * ((1.26177193074810590878e-4 * rr + 3.02994407707441961300e-2) * rr + 9.99999999999999999910e-1);
-        const double q = ((3.00198505138664455042e-6 * rr + 2.52448340349684104192e-3) * rr + 2.27265548208155028766e-1) * rr +
-                         2.00000000000000000009e0;
-        return (1.0 + 2.0 * p / (q - p)) * from_bits<double>(static_cast<std::uint64_t>(n + 1023) << 52);
-    }
-}
+using vita::detail::exp_no_libm;
 
 /// The element-wise primitives over lanes<T, N> (the element-wise part of docs/backends.md).
 struct lanes_backend
@@ -122,7 +95,7 @@ struct lanes_backend
     {
         bool ok = true;
         for (int i = 0; i < N; ++i)
-            ok &= finite_bits(x.v[i]);
+            ok &= is_finite(x.v[i]);
         return ok;
     }
 
@@ -215,46 +188,6 @@ private:
         }
     }
 };
-
-/// Loads `width_v<V>` consecutive values at `p` as V (a scalar or lanes).
-template <class V>
-inline constexpr int width_v = 1;
-template <class T, int N>
-inline constexpr int width_v<lanes<T, N>> = N;
-
-template <class V, class T>
-V load(const T* p)
-{
-    if constexpr (std::is_floating_point_v<V>) {
-        return *p;
-    } else {
-        V x;
-        std::copy_n(p, width_v<V>, x.v.data());
-        return x;
-    }
-}
-
-template <class T>
-void store(T* p, T x)
-{
-    *p = x;
-}
-template <class T, int N>
-void store(T* p, const lanes<T, N>& x)
-{
-    std::copy_n(x.v.data(), N, p);
-}
-
-template <class T>
-T max_lane(T x)
-{
-    return x;
-}
-template <class T, int N>
-T max_lane(const lanes<T, N>& x)
-{
-    return *std::max_element(x.v.begin(), x.v.end());
-}
 
 }  // namespace vita::pipeline::detail
 
