@@ -12,9 +12,6 @@
 #include <string>
 #include <vector>
 
-#ifdef __GLIBC__
-#endif
-
 #include <vita/core/memory.hpp>
 #include <vita/geometry/pseudo_labels.hpp>
 #include <vita/io/npy.hpp>
@@ -68,7 +65,7 @@ void BM_pseudo_labels_per_pixel(benchmark::State& state)
         benchmark::DoNotOptimize(known(s.depth.view(), s.ground.view()));
 }
 
-/// The least-squares fit over the traversable pseudo-3D points, as the labeler visits them.
+/// The least-squares fit over the traversable pseudo-3D points, as the labeler passes them.
 void BM_pseudo_labels_plane_fit(benchmark::State& state)
 {
     const auto& s = scene_512::get();
@@ -77,20 +74,18 @@ void BM_pseudo_labels_plane_fit(benchmark::State& state)
     for (std::size_t i = 0; i < d.size(); ++i)
         d[i] = geo::to_inverse_depth(s.depth.values[i], geo::depth_kind::depth);
     const double m = geo::lower_median_of_positive(d.data(), d.size());
-    std::vector<float> px(d.size()), py(d.size()), pz(d.size());
+    std::vector<float> px(d.size()), py(d.size()), pz(d.size()), selected(d.size());
     const auto point = geo::pseudo_3d{}.bind(rows, cols);
     for (std::int64_t r = 0; r < rows; ++r)
         for (std::int64_t c = 0; c < cols; ++c) {
             const auto i = static_cast<std::size_t>(r * cols + c);
             const geo::vec3 p = point(r, c, d[i] / m);
             px[i] = static_cast<float>(p.x), py[i] = static_cast<float>(p.y), pz[i] = static_cast<float>(p.z);
+            selected[i] = d[i] > 0 && s.ground.values[i] != 0 ? 1.f : 0.f;
         }
+    const geo::point_set<float> points{px.data(), py.data(), pz.data(), selected.data(), rows * cols};
     for (auto _ : state)
-        benchmark::DoNotOptimize(geo::least_squares{}([&](const auto& visit) {
-            for (std::size_t i = 0; i < d.size(); ++i)
-                if (d[i] > 0 && s.ground.values[i] != 0)
-                    visit(geo::vec3{px[i], py[i], pz[i]});
-        }));
+        benchmark::DoNotOptimize(geo::least_squares{}(points));
 }
 
 /// The NumPy baseline's best-of-20 times (ms) by name, or nothing when numpy cannot be run.

@@ -99,6 +99,42 @@ TEST_CASE("IRLS ignores a minority of gross outliers that tilt least squares", "
     CHECK_THROWS_AS(irls{0}(visit_all), vita::argument_error);
 }
 
+TEMPLATE_TEST_CASE("a point set is fitted as its visitor is, in every instruction-set copy", "[geometry][plane_fit][isa]",
+                   float, double)
+{
+    using T = TestType;
+    const vec3 n = (1 / std::sqrt(1 + 0.04 + 0.09)) * vec3{0.2, -0.3, 1};
+    const std::int64_t size = 37 * 29;  // not a multiple of the accumulation block
+    std::vector<T> x(size), y(size), z(size), selected(size);
+    auto rng = vita::test::rng(5);
+    std::normal_distribution<double> noise(0.0, 1e-3);
+    for (std::int64_t i = 0; i < size; ++i) {
+        const double u = 3.0 + 0.01 * static_cast<double>(i % 37), v = 2.0 + 0.02 * static_cast<double>(i / 37);
+        const bool ground = (i % 5) != 0;  // every fifth point lies far off the plane and is not selected
+        x[i] = static_cast<T>(u);
+        y[i] = static_cast<T>(v);
+        z[i] = static_cast<T>((5 - n.x * u - n.y * v) / n.z + (ground ? noise(rng) : 40.0));
+        selected[i] = ground ? T(1) : T(0);
+    }
+    const point_set<T> points{x.data(), y.data(), z.data(), selected.data(), size};
+    CHECK(points.count() == size - (size + 4) / 5);
+    const auto by_visits = least_squares{}([&](const auto& visit) { points(visit); });
+    REQUIRE(by_visits);
+    for (const auto level : {vita::isa::level::baseline, vita::isa::level::avx2, vita::isa::level::avx512}) {
+        const vita::isa::scoped_limit limit{level};
+        INFO(vita::isa::to_string(vita::isa::active()));
+        const auto plane = least_squares{}(points);
+        REQUIRE(plane);
+        CHECK(plane->support == points.count());
+        CHECK(std::abs(dot(plane->normal, by_visits->normal)) == Approx(1).epsilon(1e-12));
+        CHECK(plane->offset * (dot(plane->normal, by_visits->normal) > 0 ? 1 : -1) ==
+              Approx(by_visits->offset).epsilon(1e-10));
+        CHECK(std::abs(dot(plane->normal, n)) == Approx(1).epsilon(1e-5));
+    }
+    std::fill(selected.begin(), selected.end(), T(0));
+    CHECK_FALSE(least_squares{}(points));
+}
+
 TEMPLATE_TEST_CASE("the radix lower median equals the sorted lower median of the positive values",
                    "[geometry][median]", float, double)
 {
@@ -111,6 +147,9 @@ TEMPLATE_TEST_CASE("the radix lower median equals the sorted lower median of the
             if (v > 0)
                 positive.push_back(v);
         std::sort(positive.begin(), positive.end());
+        CHECK(lower_median_of_positive(values.data(), values.size()) == positive[(positive.size() - 1) / 2]);
+        // sorted, as the rows of a depth map nearly are: most blocks hold no member of the median's bucket
+        std::sort(values.begin(), values.end());
         CHECK(lower_median_of_positive(values.data(), values.size()) == positive[(positive.size() - 1) / 2]);
     }
     const std::vector<TestType> none{0, -1, 0};

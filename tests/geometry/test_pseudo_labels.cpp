@@ -330,6 +330,37 @@ TEMPLATE_TEST_CASE("rescaling the input does not change the output", "[geometry]
     }
 }
 
+TEMPLATE_TEST_CASE("every instruction-set copy of the per-pixel loops gives the same labels",
+                   "[geometry][pseudo_labels][isa]", float, double)
+{
+    auto s = box_scene(0.5);
+    s.has_ramp = true;
+    const auto scene = vita::test::render(s);
+    const auto mask = scene.mask(surface::ground);
+    for (const bool inverse : {false, true}) {
+        const auto reference = [&] {
+            const vita::isa::scoped_limit baseline{vita::isa::level::baseline};
+            return run<TestType>(paper_pseudo_labeler{}, scene, inverse, mask);
+        }();
+        for (const auto level : {vita::isa::level::avx2, vita::isa::level::avx512}) {
+            const vita::isa::scoped_limit limit{level};
+            INFO((inverse ? "inverse depth, " : "depth, ") << vita::isa::to_string(vita::isa::active()));
+            const auto labels = run<TestType>(paper_pseudo_labeler{}, scene, inverse, mask);
+            // the copies differ only where a compiler contracts a multiply-add into one FMA
+            double worst = 0;
+            for (std::size_t i = 0; i < labels.slope.values.size(); ++i) {
+                worst = std::max<double>(worst, std::abs(labels.slope.values[i] - reference.slope.values[i]));
+                worst = std::max<double>(worst, std::abs(labels.elevation.values[i] - reference.elevation.values[i]));
+            }
+            CHECK(worst < (std::is_same_v<TestType, float> ? 1e-5 : 1e-12));
+            CHECK(labels.valid.values == reference.valid.values);
+            CHECK(labels.valid_pixels == reference.valid_pixels);
+            CHECK(labels.median_inverse_depth == reference.median_inverse_depth);
+            CHECK(std::abs(dot(labels.plane.normal, reference.plane.normal)) == Approx(1).epsilon(1e-12));
+        }
+    }
+}
+
 TEST_CASE("slope risk is resolution-independent in unit coordinates and vanishes in pixel coordinates",
           "[geometry][pseudo_labels][coordinates]")
 {

@@ -1,7 +1,10 @@
 #pragma once
 /// @file
 /// Projection policies: how a pixel (row r, column c) with normalised inverse depth d becomes the
-/// 3D point that normals, the ground plane and elevation are computed from.
+/// 3D point that normals, the ground plane and elevation are computed from. A policy's `bind(rows,
+/// cols)` returns a callable `(double r, double c, double d) -> vec3` (pixel indices as doubles:
+/// the per-pixel loop converts a 32-bit column counter, which vectorises, where a 64-bit one
+/// does not before AVX-512).
 ///
 /// - `pseudo_3d` (the paper, Sec. III-E): \f$\mathbf{x}_{uv} = (u', v', d)\f$ "constructed from pixel
 ///   coordinates and relative depth without camera intrinsics", with u', v' normalised by
@@ -54,10 +57,7 @@ struct pseudo_3d
     struct bound
     {
         double step, origin;
-        vec3 operator()(std::int64_t r, std::int64_t c, double d) const
-        {
-            return {origin + step * static_cast<double>(c), origin + step * static_cast<double>(r), d};
-        }
+        vec3 operator()(double r, double c, double d) const { return {origin + step * c, origin + step * r, d}; }
     };
 
     bound bind(std::int64_t rows, std::int64_t cols) const
@@ -95,10 +95,10 @@ struct pinhole
     struct bound
     {
         double inv_fx, inv_fy, cx, cy;
-        vec3 operator()(std::int64_t r, std::int64_t c, double d) const
+        vec3 operator()(double r, double c, double d) const
         {
             const double z = 1.0 / d;
-            return {(static_cast<double>(c) - cx) * inv_fx * z, (static_cast<double>(r) - cy) * inv_fy * z, z};
+            return {(c - cx) * inv_fx * z, (r - cy) * inv_fy * z, z};
         }
     };
 

@@ -8,6 +8,7 @@
 /// median scale normalisation of relative depth exactly scale-invariant. `std::nth_element` over
 /// all 262,144 pixels of a 512×512 map costs about as much as the whole per-pixel pass; one
 /// histogram pass plus a selection inside one of 4,096 buckets costs a fraction of it.
+/// Time on one 512×512 map: docs/performance.md ("Geometric pseudo-labels").
 
 #include <algorithm>
 #include <array>
@@ -16,13 +17,15 @@
 #include <vector>
 
 #include <vita/config.hpp>
+#include <vita/core/isa.hpp>
 
 namespace vita::geometry {
 
 namespace detail {
 /// Bucket of a positive value: the 12 bits after the sign bit of its float pattern (exponent and
 /// 3 mantissa bits), monotone in the value, so buckets partition the sorted order.
-inline std::uint32_t median_bucket(double value)
+template <class T>
+inline std::uint32_t median_bucket(T value)
 {
     const float f = static_cast<float>(value);
     std::uint32_t bits;
@@ -33,16 +36,29 @@ inline std::uint32_t median_bucket(double value)
 
 /// Lower median of `values[i]` over the i with `values[i] > 0` (n entries); 0 if there is none.
 /// Values must be finite; non-positive entries are ignored (they mark invalid pixels).
+///
+/// The histogram pass is branch-free and spreads consecutive values over `ways` histograms:
+/// neighbouring pixels of a smooth map fall into one bucket, and with a single histogram each
+/// increment would wait for the previous one to reach memory.
 template <class T>
 double lower_median_of_positive(const T* values, std::size_t n)
 {
-    std::array<std::uint32_t, 4096> histogram{};
+    constexpr std::size_t buckets = 4096, ways = 4;
+    std::vector<std::uint32_t> histograms(ways * buckets);
+    std::uint32_t* const h = histograms.data();
+    std::size_t i = 0;
+    for (; i + ways <= n; i += ways)
+        for (std::size_t j = 0; j < ways; ++j)
+            h[j * buckets + detail::median_bucket(values[i + j])] += values[i + j] > 0;
+    for (; i < n; ++i)
+        h[detail::median_bucket(values[i])] += values[i] > 0;
+    std::array<std::uint32_t, buckets> histogram{};
     std::size_t count = 0;
-    for (std::size_t i = 0; i < n; ++i)
-        if (values[i] > 0) {
-            ++histogram[detail::median_bucket(values[i])];
-            ++count;
-        }
+    for (std::size_t b = 0; b < buckets; ++b) {
+        for (std::size_t j = 0; j < ways; ++j)
+            histogram[b] += h[j * buckets + b];
+        count += histogram[b];
+    }
     if (count == 0)
         return 0.0;
     std::size_t k = (count - 1) / 2;  // rank of the lower median among the positive values
@@ -51,13 +67,30 @@ double lower_median_of_positive(const T* values, std::size_t n)
         k -= histogram[bucket];
         ++bucket;
     }
-    std::vector<T> members;
-    members.reserve(histogram[bucket]);
-    for (std::size_t i = 0; i < n; ++i)
-        if (values[i] > 0 && detail::median_bucket(values[i]) == bucket)
-            members.push_back(values[i]);
-    VITA_ASSERT(k < members.size());
-    std::nth_element(members.begin(), members.begin() + static_cast<std::ptrdiff_t>(k), members.end());
+    // The bucket's members, compacted without a branch (every value is written, the index advances
+    // on a match), in blocks; a vectorised test skips the blocks without a member, which in a depth
+    // map (the median's bucket holds a band of rows) are most of them.
+    std::vector<T> members(histogram[bucket] + std::size_t(1));
+    const auto member = [bucket](T v) { return std::uint32_t((v > 0) & (detail::median_bucket(v) == bucket)); };
+    constexpr std::size_t block = 64;
+    std::size_t m = 0;
+    isa::run([&]() VITA_INLINE_LAMBDA {
+        for (std::size_t b0 = 0; b0 < n; b0 += block) {
+            const std::size_t len = std::min(block, n - b0);
+            const T* __restrict in = values + b0;
+            std::uint32_t any = 0;
+            for (std::size_t j = 0; j < len; ++j)
+                any |= member(in[j]);
+            if (any == 0)
+                continue;
+            for (std::size_t j = 0; j < len; ++j) {
+                members[m] = in[j];
+                m += member(in[j]);
+            }
+        }
+    });
+    VITA_ASSERT(m == histogram[bucket] && k < m);
+    std::nth_element(members.begin(), members.begin() + static_cast<std::ptrdiff_t>(k), members.begin() + static_cast<std::ptrdiff_t>(m));
     return static_cast<double>(members[k]);
 }
 

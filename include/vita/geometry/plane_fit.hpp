@@ -8,16 +8,19 @@
 /// `template <class ForEachPoint> std::optional<ground_plane> operator()(const ForEachPoint& points) const`,
 /// where `points(f)` calls `f(const vec3&)` once per traversable point (it may be called several
 /// times); it returns `std::nullopt` when the points do not determine a plane (fewer than 3, or all
-/// on one line).
+/// on one line). `pseudo_labeler` passes a `point_set` (the points as arrays and a selection),
+/// which is such a callable; `least_squares` also reads its arrays directly, in vectorised loops.
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <vector>
 
 #include <vita/core/check.hpp>
+#include <vita/core/isa.hpp>
 #include <vita/geometry/symmetric_eigen.hpp>
 #include <vita/geometry/vec3.hpp>
 
@@ -32,6 +35,37 @@ struct ground_plane
 
     /// n·x − b: the signed distance of `x` (positive "above", once oriented by a projection).
     double signed_distance(const vec3& x) const { return dot(normal, x) - offset; }
+};
+
+/// The points a plane fit runs over, as arrays: components `x`, `y`, `z` of `size` points and a
+/// flag per point, `selected` (1 or 0, in T: a T that the vectorised loops read as a weight). Calling it with `visit` visits the selected points in index order
+/// (the `ForEachPoint` contract above). Every component must be finite, selected or not (the
+/// vectorised accumulation multiplies unselected points by 0).
+template <class T>
+struct point_set
+{
+    const T* x;
+    const T* y;
+    const T* z;
+    const T* selected;
+    std::int64_t size;
+
+    template <class Visit>
+    void operator()(const Visit& visit) const
+    {
+        for (std::int64_t i = 0; i < size; ++i)
+            if (selected[i] != T(0))
+                visit(vec3{static_cast<double>(x[i]), static_cast<double>(y[i]), static_cast<double>(z[i])});
+    }
+
+    /// The number of selected points.
+    std::int64_t count() const
+    {
+        std::int64_t n = 0;
+        for (std::int64_t i = 0; i < size; ++i)
+            n += selected[i] != T(0);
+        return n;
+    }
 };
 
 /// Weighted first and second moments of points, accumulated in double about the first point
@@ -55,6 +89,69 @@ public:
         m_[3] += weight * q.y * q.y;
         m_[4] += weight * q.y * q.z;
         m_[5] += weight * q.z * q.z;
+    }
+
+    /// Adds the selected points of `points` with weight 1, as `add` one by one would, but in
+    /// vectorised loops (compiled for the CPU's widest instruction set, <vita/core/isa.hpp>): the
+    /// sums are kept in `block` interleaved partial sums, in double, and added up at the end, so
+    /// they differ from the one-by-one sums by rounding only.
+    template <class T>
+    void add_selected(const point_set<T>& points)
+    {
+        std::int64_t first = 0;
+        while (first < points.size && points.selected[first] == T(0))
+            ++first;
+        if (first == points.size)
+            return;
+        if (count_ == 0)
+            shift_ = {static_cast<double>(points.x[first]), static_cast<double>(points.y[first]),
+                      static_cast<double>(points.z[first])};
+        constexpr int block = 8;
+        double partial[10][block];
+        const vec3 c = shift_;
+        isa::run([&]() VITA_INLINE_LAMBDA {
+            const T* __restrict px = points.x;
+            const T* __restrict py = points.y;
+            const T* __restrict pz = points.z;
+            const T* __restrict sel = points.selected;
+            double sum[10][block] = {};
+            const auto accumulate = [&](std::int64_t i, int j) VITA_INLINE_LAMBDA {
+                const double w = static_cast<double>(sel[i]);
+                const double qx = static_cast<double>(px[i]) - c.x;
+                const double qy = static_cast<double>(py[i]) - c.y;
+                const double qz = static_cast<double>(pz[i]) - c.z;
+                const double wx = w * qx, wy = w * qy, wz = w * qz;
+                sum[0][j] += w;
+                sum[1][j] += wx;
+                sum[2][j] += wy;
+                sum[3][j] += wz;
+                sum[4][j] += wx * qx;
+                sum[5][j] += wx * qy;
+                sum[6][j] += wx * qz;
+                sum[7][j] += wy * qy;
+                sum[8][j] += wy * qz;
+                sum[9][j] += wz * qz;
+            };
+            const std::int64_t n = points.size, body = first + (n - first) / block * block;
+            for (std::int64_t i = first; i < body; i += block)
+                for (int j = 0; j < block; ++j)
+                    accumulate(i + j, j);
+            for (std::int64_t i = body; i < n; ++i)
+                accumulate(i, 0);
+            std::memcpy(partial, sum, sizeof sum);
+        });
+        double totals[10];
+        for (int k = 0; k < 10; ++k) {
+            totals[k] = 0;
+            for (int j = 0; j < block; ++j)
+                totals[k] += partial[k][j];
+        }
+        count_ += static_cast<std::int64_t>(totals[0]);  // a sum of ones: exact below 2^53
+        w_ += totals[0];
+        for (int k = 0; k < 3; ++k)
+            s_[k] += totals[1 + k];
+        for (int k = 0; k < 6; ++k)
+            m_[k] += totals[4 + k];
     }
 
     /// Total least-squares plane of the accumulated points:
@@ -108,6 +205,15 @@ struct least_squares
     {
         scatter_accumulator acc;
         points([&](const vec3& p) { acc.add(p); });
+        return acc.plane();
+    }
+
+    /// The same fit over a `point_set`, accumulated in vectorised loops.
+    template <class T>
+    std::optional<ground_plane> operator()(const point_set<T>& points) const
+    {
+        scatter_accumulator acc;
+        acc.add_selected(points);
         return acc.plane();
     }
 };

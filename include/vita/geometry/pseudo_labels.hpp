@@ -32,6 +32,7 @@
 /// Citation: the ViTA paper (this repository's shared/paper/ViTA.tex), Sec. III-E.
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -41,6 +42,8 @@
 #include <vita/backend/backend.hpp>
 #include <vita/core/check.hpp>
 #include <vita/core/error.hpp>
+#include <vita/core/isa.hpp>
+#include <vita/core/memory.hpp>
 #include <vita/core/shape.hpp>
 #include <vita/geometry/backproject.hpp>
 #include <vita/geometry/branchless.hpp>
@@ -78,20 +81,46 @@ struct pseudo_labels_result
 
 namespace detail {
 
-/// The per-pixel pass of `pseudo_labeler` over pixels [begin, end) of one row: points (x, y, z)
+/// Step 1 of `pseudo_labeler`: the inverse depth of `n` stored values of the given kind (in T,
+/// 0 where invalid: 0, negative, NaN, ±Inf, or a reciprocal that overflows) into `inverse`;
+/// returns the number of valid values. A branch-free loop in the CPU's widest instruction set.
+template <class T>
+std::int64_t inverse_depth_pass(const T* values, T* inverse, std::int64_t n, depth_kind kind)
+{
+    std::int64_t valid = 0;
+    const bool reciprocal = kind == depth_kind::depth;
+    isa::run([&]() VITA_INLINE_LAMBDA {
+        const T* __restrict in = values;
+        T* __restrict out = inverse;
+        std::int64_t count = 0;
+        for (std::int64_t i = 0; i < n; ++i) {
+            const T v = in[i];
+            const T d = blend(reciprocal, T(1) / v, v);
+            const bool ok = is_finite(v) & (v > T(0)) & is_finite(d);
+            out[i] = blend(ok, d, T(0));
+            count += ok;
+        }
+        valid = count;
+    });
+    return valid;
+}
+
+/// The per-pixel pass of `pseudo_labeler` over the pixels begin, begin + step, ... before end (a
+/// run of a row with `Unit` = true, where the step is 1, or a column with step W): points (x, y, z)
 /// and normalised inverse depth dd (0 = invalid) in, slope, elevation and validity out. The
 /// neighbours lie at the offsets left, right, up, down (unused where has_* is false, e.g. at the
 /// image border; pass 0). Branch-free over restrict-qualified pointers with the stencil policy
 /// unpacked into loop-invariant values: in that form GCC vectorises the interior of each row with
 /// default flags (through struct members it did not), see <vita/geometry/branchless.hpp>.
-template <class T>
-void label_span(const T* __restrict x, const T* __restrict y, const T* __restrict z, const T* __restrict dd,
+template <bool Unit, class T>
+VITA_INLINE void label_span(std::int64_t step, const T* __restrict x, const T* __restrict y, const T* __restrict z, const T* __restrict dd,
                 T* __restrict out_slope, T* __restrict out_elevation, T* __restrict out_valid, std::int64_t begin,
                 std::int64_t end, std::int64_t left, std::int64_t right, std::int64_t up, std::int64_t down,
                 bool has_left, bool has_right, bool has_up, bool has_down, T r2, bool detect, bool one_sided_border,
                 bool invalid_edges, basic_vec3<T> g, T b, T beta, T depth_ratio_scale)
 {
-    for (std::int64_t i = begin; i < end; ++i) {
+    const std::int64_t stride = Unit ? 1 : step;  // a compile-time 1 for the loop that must vectorise
+    for (std::int64_t i = begin; i < end; i += stride) {
         const basic_vec3<T> p0{x[i], y[i], z[i]};
         const std::int64_t l = i + left, r = i + right, u = i + up, n = i + down;
         const basic_vec3<T> tu = tangent(p0, {x[l], y[l], z[l]}, has_left & (dd[l] > 0), {x[r], y[r], z[r]},
@@ -152,76 +181,82 @@ struct pseudo_labeler
         const shape_t shape{depth.rows, depth.cols};
         check_rank(shape, "depth", {"H", "W"});
         check_same_shape({traversable.rows, traversable.cols}, "traversable", shape, "depth");
+        check_arg(depth.cols <= std::numeric_limits<std::int32_t>::max(), "depth", "has 2^31 or more columns");
         check_greater(beta, 0.0, "beta");
         check_greater(stencil.edge_ratio, 1.0, "edge_ratio");
         if (fallback)
             fallback->check();
         const std::int64_t rows = depth.rows, cols = depth.cols, n = rows * cols;
         const auto point = projection.bind(rows, cols);
+        const auto size = static_cast<std::size_t>(n);
 
         // 1. inverse depth, 0 where invalid
-        std::vector<T> inv(static_cast<std::size_t>(n));
-        std::int64_t valid_depth = 0;
-        for (std::int64_t i = 0; i < n; ++i) {
-            const T d = static_cast<T>(to_inverse_depth(static_cast<double>(depth.data[i]), input));
-            inv[i] = d;
-            valid_depth += d > 0;
-        }
+        const auto inv = make_buffer_for_overwrite<T>(size);  // every value is written by the pass below
+        const std::int64_t valid_depth = detail::inverse_depth_pass(depth.data, inv.get(), n, input);
         if (valid_depth == 0)
             throw argument_error("argument 'depth' has no valid pixel: all " + std::to_string(n) +
                                  " values are 0, negative, NaN or infinite (read as " + to_string(input) + ")");
 
         // 2. scale
-        const double median = lower_median_of_positive(inv.data(), inv.size());
-        double depth_ratio_scale = 1.0 / median;
-        if (scale == scale_rule::median) {
-            const T k = static_cast<T>(1.0 / median);
-            for (auto& d : inv)
-                d *= k;
-            depth_ratio_scale = 1.0;
-        }
+        const double median = lower_median_of_positive(inv.get(), size);
+        const double depth_ratio_scale = scale == scale_rule::median ? 1.0 : 1.0 / median;
+        const T scale_factor = scale == scale_rule::median ? static_cast<T>(1.0 / median) : T(1);
 
-        // 3. points, stored per component in T (0 where invalid): fit and per-pixel pass read them
-        std::vector<T> px(inv.size()), py(inv.size()), pz(inv.size());
-        for (std::int64_t r = 0; r < rows; ++r)
-            for (std::int64_t c = 0; c < cols; ++c) {
-                const std::int64_t i = r * cols + c;
-                if (inv[i] > 0) {
-                    const vec3 p = point(r, c, static_cast<double>(inv[i]));
-                    px[i] = static_cast<T>(p.x);
-                    py[i] = static_cast<T>(p.y);
-                    pz[i] = static_cast<T>(p.z);
+        // 3. points per component in T (0 where invalid; a point that is not finite makes its pixel
+        //    invalid), the scaled inverse depth, and the traversable selection for the fit
+        const auto px = make_buffer_for_overwrite<T>(size), py = make_buffer_for_overwrite<T>(size);
+        const auto pz = make_buffer_for_overwrite<T>(size), selected = make_buffer_for_overwrite<T>(size);
+        isa::run([&]() VITA_INLINE_LAMBDA {
+            // the mask as 0/1 in T first: a loop that mixes its integer type with T does not vectorise
+            const Mask* __restrict mask = traversable.data;
+            T* __restrict sel = selected.get();
+            for (std::int64_t i = 0; i < n; ++i)
+                sel[i] = mask[i] != 0 ? T(1) : T(0);
+        });
+        isa::run([&]() VITA_INLINE_LAMBDA {
+            T* __restrict d = inv.get();
+            T* __restrict x = px.get();
+            T* __restrict y = py.get();
+            T* __restrict z = pz.get();
+            T* __restrict sel = selected.get();
+            const auto project = point;  // loop invariants as locals, which the vectoriser needs
+            const T k = scale_factor;
+            const auto width = static_cast<std::int32_t>(cols);  // checked above: < 2^31
+            for (std::int64_t r = 0; r < rows; ++r)
+                for (std::int32_t c = 0; c < width; ++c) {
+                    const std::int64_t i = r * cols + c;
+                    const T di = d[i] * k;
+                    const bool positive = di > T(0);
+                    const vec3 p = project(static_cast<double>(r), static_cast<double>(c),
+                                           static_cast<double>(detail::blend(positive, di, T(1))));
+                    const T xi = static_cast<T>(p.x), yi = static_cast<T>(p.y), zi = static_cast<T>(p.z);
+                    const bool ok = positive & detail::is_finite(xi) & detail::is_finite(yi) & detail::is_finite(zi);
+                    d[i] = detail::blend(ok, di, T(0));
+                    x[i] = detail::blend(ok, xi, T(0));
+                    y[i] = detail::blend(ok, yi, T(0));
+                    z[i] = detail::blend(ok, zi, T(0));
+                    sel[i] = detail::blend(ok & (sel[i] != T(0)), T(1), T(0));
                 }
-            }
-        const auto at = [&](std::int64_t i) { return basic_vec3<T>{px[i], py[i], pz[i]}; };
+        });
 
         // 4. ground plane over the selected valid pixels
-        auto fit_where = [&](const auto& selected) {
-            return plane_fit([&](const auto& visit) {
-                for (std::int64_t r = 0; r < rows; ++r)
-                    for (std::int64_t c = 0; c < cols; ++c) {
-                        const std::int64_t i = r * cols + c;
-                        if (inv[i] > 0 && selected(r, c, i))
-                            visit(vec3_cast<double>(at(i)));
-                    }
-            });
-        };
-        const auto on_mask = [&](std::int64_t, std::int64_t, std::int64_t i) { return traversable.data[i] != 0; };
-        std::optional<ground_plane> plane = fit_where(on_mask);
+        const auto fit = [&] { return plane_fit(point_set<T>{px.get(), py.get(), pz.get(), selected.get(), n}); };
+        std::optional<ground_plane> plane = fit();
         bool used_fallback = false;
         if (!plane) {
-            std::int64_t support = 0;
-            for (std::int64_t i = 0; i < n; ++i)
-                support += inv[i] > 0 && traversable.data[i] != 0;
+            const std::int64_t support = point_set<T>{px.get(), py.get(), pz.get(), selected.get(), n}.count();
             const std::string seen = "argument 'traversable' marks " + std::to_string(support) +
                                      " pixels of valid depth, which do not determine a ground plane "
                                      "(fewer than 3, or all on one line)";
             if (!fallback)
                 throw argument_error(seen + "; mark more ground or set a fallback prior_region");
             const prior_region region = *fallback;
-            plane = fit_where([&](std::int64_t r, std::int64_t c, std::int64_t) {
-                return region.contains(r, c, rows, cols);
-            });
+            for (std::int64_t r = 0; r < rows; ++r)
+                for (std::int64_t c = 0; c < cols; ++c) {
+                    const std::int64_t i = r * cols + c;
+                    selected[i] = inv[i] > T(0) && region.contains(r, c, rows, cols) ? T(1) : T(0);
+                }
+            plane = fit();
             if (!plane)
                 throw argument_error(seen + ", and neither does the fallback prior_region (too few valid pixels)");
             used_fallback = true;
@@ -238,26 +273,50 @@ struct pseudo_labeler
         const bool detect = stencil.at_edges != occlusion::keep;
         const bool one_sided_border = stencil.at_border == border::one_sided;
         const bool invalid_edges = stencil.at_edges == occlusion::invalid;
-        const auto span = [&](std::int64_t begin, std::int64_t end, std::int64_t left, std::int64_t right,
-                              std::int64_t up, std::int64_t down) {
-            detail::label_span(px.data(), py.data(), pz.data(), inv.data(), out.slope.values.data(),
-                               out.elevation.values.data(), out.valid.values.data(), begin, end, left, right, up, down,
-                               left != 0, right != 0, up != 0, down != 0, r2, detect, one_sided_border, invalid_edges,
-                               g, b, beta_t, ratio);
-        };
-        for (std::int64_t r = 0; r < rows; ++r) {
-            const std::int64_t row = r * cols, up = r > 0 ? -cols : 0, down = r + 1 < rows ? cols : 0;
-            if (cols == 1) {
-                span(row, row + 1, 0, 0, up, down);
-                continue;
-            }
-            span(row, row + 1, 0, 1, up, down);                  // first column: no left neighbour
-            span(row + 1, row + cols - 1, -1, 1, up, down);      // interior: vectorised
-            span(row + cols - 1, row + cols, -1, 0, up, down);   // last column: no right neighbour
-        }
         std::int64_t labelled = 0;
-        for (const T v : out.valid.values)
-            labelled += v != T(0);
+        isa::run([&]() VITA_INLINE_LAMBDA {
+            const auto labels = [&](auto unit, std::int64_t step, std::int64_t begin, std::int64_t end,
+                                    std::int64_t left, std::int64_t right, std::int64_t up,
+                                    std::int64_t down) VITA_INLINE_LAMBDA {
+                detail::label_span<decltype(unit)::value>(
+                    step, px.get(), py.get(), pz.get(), inv.get(), out.slope.values.data(),
+                    out.elevation.values.data(), out.valid.values.data(), begin, end, left, right, up, down,
+                    left != 0, right != 0, up != 0, down != 0, r2, detect, one_sided_border, invalid_edges, g, b,
+                    beta_t, ratio);
+            };
+            const auto span = [&](std::int64_t begin, std::int64_t end, std::int64_t left, std::int64_t right,
+                                  std::int64_t up, std::int64_t down) VITA_INLINE_LAMBDA {
+                labels(std::true_type{}, 1, begin, end, left, right, up, down);
+            };
+            const auto whole_row = [&](std::int64_t r) VITA_INLINE_LAMBDA {
+                const std::int64_t row = r * cols, up = r > 0 ? -cols : 0, down = r + 1 < rows ? cols : 0;
+                if (cols == 1) {
+                    span(row, row + 1, 0, 0, up, down);
+                    return;
+                }
+                span(row, row + 1, 0, 1, up, down);                  // first column: no left neighbour
+                span(row + 1, row + cols - 1, -1, 1, up, down);      // interior
+                span(row + cols - 1, row + cols, -1, 0, up, down);   // last column: no right neighbour
+            };
+            if (rows < 3 || cols < 3) {
+                for (std::int64_t r = 0; r < rows; ++r)
+                    whole_row(r);
+            } else {
+                whole_row(0);
+                // The interior rows as one long loop (one vector epilogue instead of one per row).
+                // Its pixels in the first and last columns see the neighbouring row's end as their
+                // left or right neighbour; they are redone right after, a column at a time.
+                span(cols + 1, (rows - 1) * cols - 1, -1, 1, -cols, cols);
+                labels(std::false_type{}, cols, cols, (rows - 1) * cols, 0, 1, -cols, cols);            // first column
+                labels(std::false_type{}, cols, 2 * cols - 1, (rows - 1) * cols, -1, 0, -cols, cols);  // last column
+                whole_row(rows - 1);
+            }
+            const T* __restrict valid = out.valid.values.data();
+            std::int64_t count = 0;
+            for (std::int64_t i = 0; i < n; ++i)
+                count += static_cast<std::int64_t>(valid[i]);
+            labelled = count;
+        });
         out.valid_pixels = labelled;
         return out;
     }
