@@ -8,8 +8,10 @@
 /// asking for `-march`: `kernel` is a callable whose body is inlined into three copies, compiled
 /// for the baseline, for AVX2 + FMA and for AVX-512 (F, VL, DQ, BW); the copy for the best
 /// instruction set of this CPU runs. A kernel's body and everything it calls must be inline, and
-/// calls that must be vectorised should be forced inline (`VITA_INLINE`, as the loop helpers
-/// are), so that they are compiled for the caller's instruction set.
+/// calls that must be vectorised should be forced inline (`VITA_INLINE`, `VITA_INLINE_LAMBDA`
+/// from <vita/config.hpp>, as vita's loop helpers and element-wise policies are), so that they are
+/// compiled for the caller's instruction set whatever the inliner's budget in a large translation
+/// unit.
 ///
 /// Results: all copies evaluate the same C++ expressions; with `-ffp-contract=off` (ISO C++
 /// mode, which vita's build uses) they are bitwise equal for the element-wise arithmetic of
@@ -33,14 +35,7 @@
 #include <cstring>
 #include <utility>
 
-#if defined(__GNUC__)
-#  define VITA_INLINE [[gnu::always_inline]] inline
-/// Marks a lambda's body for inlining into each instruction-set copy: `[&]() VITA_INLINE_LAMBDA {...}`.
-#  define VITA_INLINE_LAMBDA __attribute__((always_inline))
-#else
-#  define VITA_INLINE inline
-#  define VITA_INLINE_LAMBDA
-#endif
+#include <vita/config.hpp>
 
 #if !defined(VITA_NO_ISA_DISPATCH) && defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX512F__)
 #  define VITA_ISA_DISPATCH 1

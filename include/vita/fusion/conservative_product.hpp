@@ -3,6 +3,7 @@
 /// The paper's fusion of semantic confidence and geometric risk.
 
 #include <vita/backend/backend.hpp>
+#include <vita/config.hpp>
 #include <vita/fusion/detail/check_factors.hpp>
 
 namespace vita::fusion {
@@ -30,7 +31,7 @@ namespace vita::fusion {
 struct conservative_product
 {
     template <class C, class P, class S, class E>
-    auto operator()(const C& confidence, const P& p, const S& r_slope, const E& r_elev) const
+    VITA_INLINE auto operator()(const C& confidence, const P& p, const S& r_slope, const E& r_elev) const
     {
         using B = backend_for_t<C>;
         detail::check_factors(confidence, p, r_slope, r_elev);

@@ -3,6 +3,7 @@
 /// Fusion by the weakest factor.
 
 #include <vita/backend/backend.hpp>
+#include <vita/config.hpp>
 #include <vita/fusion/detail/check_factors.hpp>
 
 namespace vita::fusion {
@@ -24,7 +25,7 @@ namespace vita::fusion {
 struct min_of_factors
 {
     template <class C, class P, class S, class E>
-    auto operator()(const C& confidence, const P& p, const S& r_slope, const E& r_elev) const
+    VITA_INLINE auto operator()(const C& confidence, const P& p, const S& r_slope, const E& r_elev) const
     {
         using B = backend_for_t<C>;
         detail::check_factors(confidence, p, r_slope, r_elev);

@@ -3,6 +3,7 @@
 /// Fusion without the geometric branch.
 
 #include <vita/backend/backend.hpp>
+#include <vita/config.hpp>
 #include <vita/fusion/detail/check_factors.hpp>
 
 namespace vita::fusion {
@@ -23,7 +24,7 @@ namespace vita::fusion {
 struct semantic_only
 {
     template <class C, class P, class S, class E>
-    auto operator()(const C& confidence, const P& p, const S& r_slope, const E& r_elev) const
+    VITA_INLINE auto operator()(const C& confidence, const P& p, const S& r_slope, const E& r_elev) const
     {
         using B = backend_for_t<C>;
         detail::check_factors(confidence, p, r_slope, r_elev);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include <vita/backend/backend.hpp>
+#include <vita/config.hpp>
 #include <vita/core/error.hpp>
 #include <vita/fusion/detail/check_factors.hpp>
 
@@ -64,7 +65,7 @@ struct weighted_geometric_mean
 
     /// The formula without the checks (for a caller that ran `check()` once on same-shape factors).
     template <class C, class P, class S, class E>
-    auto formula(const C& confidence, const P& p, const S& r_slope, const E& r_elev) const
+    VITA_INLINE auto formula(const C& confidence, const P& p, const S& r_slope, const E& r_elev) const
     {
         using B = backend_for_t<C>;
         const double total = confidence_weight + semantic_weight + slope_weight + elevation_weight;

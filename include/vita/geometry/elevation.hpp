@@ -20,7 +20,7 @@ namespace vita::geometry {
 /// double g = vita::geometry::elevation_risk(plane.signed_distance(x), 3.0);
 /// @endcode
 template <class T>
-[[gnu::always_inline]] inline T elevation_risk(T signed_height, T beta)
+VITA_INLINE T elevation_risk(T signed_height, T beta)
 {
     return detail::one_minus_exp_neg(beta * detail::clamp(signed_height, T(0), std::numeric_limits<T>::max()));
 }

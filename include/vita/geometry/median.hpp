@@ -37,26 +37,38 @@ inline std::uint32_t median_bucket(T value)
 /// Lower median of `values[i]` over the i with `values[i] > 0` (n entries); 0 if there is none.
 /// Values must be finite; non-positive entries are ignored (they mark invalid pixels).
 ///
-/// The histogram pass is branch-free and spreads consecutive values over `ways` histograms:
-/// neighbouring pixels of a smooth map fall into one bucket, and with a single histogram each
-/// increment would wait for the previous one to reach memory.
+/// The histogram pass works in blocks: a vectorised loop computes the blocks' bucket indices
+/// (invalid values go to a spare bucket), then a scalar loop counts them, spread over `ways`
+/// histograms: neighbouring pixels of a smooth map fall into one bucket, and with a single
+/// histogram each increment would wait for the previous one to reach memory.
 template <class T>
 double lower_median_of_positive(const T* values, std::size_t n)
 {
-    constexpr std::size_t buckets = 4096, ways = 4;
-    std::vector<std::uint32_t> histograms(ways * buckets);
+    constexpr std::size_t buckets = 4096, ways = 4, stride = buckets + 1;  // + the spare bucket
+    std::vector<std::uint32_t> histograms(ways * stride);
     std::uint32_t* const h = histograms.data();
-    std::size_t i = 0;
-    for (; i + ways <= n; i += ways)
-        for (std::size_t j = 0; j < ways; ++j)
-            h[j * buckets + detail::median_bucket(values[i + j])] += values[i + j] > 0;
-    for (; i < n; ++i)
-        h[detail::median_bucket(values[i])] += values[i] > 0;
+    constexpr std::size_t run = 256;
+    std::array<std::uint16_t, run> index;
+    for (std::size_t b0 = 0; b0 < n; b0 += run) {
+        const std::size_t len = std::min(run, n - b0);
+        isa::run([&]() VITA_INLINE_LAMBDA {
+            const T* __restrict in = values + b0;
+            std::uint16_t* __restrict out = index.data();
+            for (std::size_t j = 0; j < len; ++j)
+                out[j] = static_cast<std::uint16_t>(in[j] > 0 ? detail::median_bucket(in[j]) : buckets);
+        });
+        std::size_t j = 0;
+        for (; j + ways <= len; j += ways)
+            for (std::size_t w = 0; w < ways; ++w)
+                ++h[w * stride + index[j + w]];
+        for (; j < len; ++j)
+            ++h[index[j]];
+    }
     std::array<std::uint32_t, buckets> histogram{};
     std::size_t count = 0;
     for (std::size_t b = 0; b < buckets; ++b) {
         for (std::size_t j = 0; j < ways; ++j)
-            histogram[b] += h[j * buckets + b];
+            histogram[b] += h[j * stride + b];
         count += histogram[b];
     }
     if (count == 0)

@@ -36,7 +36,7 @@ namespace detail {
 
 /// `central_differences` with its policy unpacked into loop-invariant values (r2 = edge_ratio²).
 template <class T>
-[[gnu::always_inline]] inline basic_vec3<T> tangent(const basic_vec3<T>& p0, const basic_vec3<T>& prev, bool has_prev,
+VITA_INLINE basic_vec3<T> tangent(const basic_vec3<T>& p0, const basic_vec3<T>& prev, bool has_prev,
                                                     const basic_vec3<T>& next, bool has_next, T r2, bool detect,
                                                     bool one_sided_border, bool invalid_edges)
 {
@@ -72,7 +72,7 @@ struct central_differences
     /// returns the zero vector, so that the normal (a cross product with it) is zero and the pixel
     /// invalid. Branch-free (<vita/geometry/branchless.hpp>), so that the per-pixel loop vectorises.
     template <class T>
-    [[gnu::always_inline]] inline basic_vec3<T> operator()(const basic_vec3<T>& p0, const basic_vec3<T>& prev,
+    VITA_INLINE basic_vec3<T> operator()(const basic_vec3<T>& p0, const basic_vec3<T>& prev,
                                                            bool has_prev, const basic_vec3<T>& next, bool has_next) const
     {
         return detail::tangent(p0, prev, has_prev, next, has_next, static_cast<T>(edge_ratio * edge_ratio),

@@ -21,7 +21,7 @@ namespace vita::geometry {
 /// double g = vita::geometry::slope_risk(n, plane.normal, d / median_d);
 /// @endcode
 template <class T>
-[[gnu::always_inline]] inline T slope_risk(const basic_vec3<T>& normal, const basic_vec3<T>& ground_normal, T depth_ratio)
+VITA_INLINE T slope_risk(const basic_vec3<T>& normal, const basic_vec3<T>& ground_normal, T depth_ratio)
 {
     const T cosine = std::abs(dot(normal, ground_normal)) * detail::reciprocal_sqrt(squared_norm(normal));
     return detail::clamp((T(1) - cosine) * depth_ratio, T(0), T(1));

@@ -9,6 +9,8 @@
 
 #include <cmath>
 
+#include <vita/config.hpp>
+
 namespace vita::geometry {
 
 /// A point or direction in the pseudo-3D or camera frame.
@@ -21,43 +23,43 @@ struct basic_vec3
 using vec3 = basic_vec3<double>;
 
 template <class T>
-basic_vec3<T> operator+(const basic_vec3<T>& a, const basic_vec3<T>& b)
+VITA_INLINE basic_vec3<T> operator+(const basic_vec3<T>& a, const basic_vec3<T>& b)
 {
     return {a.x + b.x, a.y + b.y, a.z + b.z};
 }
 template <class T>
-basic_vec3<T> operator-(const basic_vec3<T>& a, const basic_vec3<T>& b)
+VITA_INLINE basic_vec3<T> operator-(const basic_vec3<T>& a, const basic_vec3<T>& b)
 {
     return {a.x - b.x, a.y - b.y, a.z - b.z};
 }
 template <class T>
-basic_vec3<T> operator*(T s, const basic_vec3<T>& a)
+VITA_INLINE basic_vec3<T> operator*(T s, const basic_vec3<T>& a)
 {
     return {s * a.x, s * a.y, s * a.z};
 }
 template <class T>
-T dot(const basic_vec3<T>& a, const basic_vec3<T>& b)
+VITA_INLINE T dot(const basic_vec3<T>& a, const basic_vec3<T>& b)
 {
     return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 template <class T>
-basic_vec3<T> cross(const basic_vec3<T>& a, const basic_vec3<T>& b)
+VITA_INLINE basic_vec3<T> cross(const basic_vec3<T>& a, const basic_vec3<T>& b)
 {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 template <class T>
-T squared_norm(const basic_vec3<T>& a)
+VITA_INLINE T squared_norm(const basic_vec3<T>& a)
 {
     return dot(a, a);
 }
 template <class T>
-T norm(const basic_vec3<T>& a)
+VITA_INLINE T norm(const basic_vec3<T>& a)
 {
     return std::sqrt(dot(a, a));
 }
 /// `a` with its components converted to `T`.
 template <class T, class U>
-basic_vec3<T> vec3_cast(const basic_vec3<U>& a)
+VITA_INLINE basic_vec3<T> vec3_cast(const basic_vec3<U>& a)
 {
     return {static_cast<T>(a.x), static_cast<T>(a.y), static_cast<T>(a.z)};
 }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include <vita/backend/backend.hpp>
+#include <vita/config.hpp>
 #include <vita/core/error.hpp>
 
 namespace vita::uncertainty {
@@ -46,7 +47,7 @@ struct confidence
 
     /// The formula without the parameter check (for a caller that ran `check()` once).
     template <class Normalized>
-    auto formula(const Normalized& normalized) const
+    VITA_INLINE auto formula(const Normalized& normalized) const
     {
         using B = backend_for_t<Normalized>;
         return B::sub(1.0, B::mul(normalized, alpha));

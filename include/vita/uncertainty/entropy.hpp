@@ -3,6 +3,7 @@
 /// An alternative uncertainty measure: the binary entropy of the mean probability.
 
 #include <vita/backend/backend.hpp>
+#include <vita/config.hpp>
 
 namespace vita::uncertainty {
 
@@ -26,7 +27,7 @@ namespace vita::uncertainty {
 struct entropy
 {
     template <class Mean, class Variance>
-    auto operator()(const Mean& mean, const Variance&) const
+    VITA_INLINE auto operator()(const Mean& mean, const Variance&) const
     {
         using B = backend_for_t<Mean>;
         constexpr double floor = 1e-30;  // a normal number in float and double: log stays finite

@@ -5,6 +5,7 @@
 #include <string>
 
 #include <vita/backend/backend.hpp>
+#include <vita/config.hpp>
 #include <vita/core/check.hpp>
 #include <vita/core/error.hpp>
 #include <vita/core/shape.hpp>
@@ -48,7 +49,7 @@ struct per_image_max
 
     /// `apply` without the parameter check (for a caller that ran `check()` once).
     template <class U, class M>
-    auto formula(const U& u, const M& image_max) const
+    VITA_INLINE auto formula(const U& u, const M& image_max) const
     {
         using B = backend_for_t<U>;
         return B::div(u, B::add(image_max, eps));

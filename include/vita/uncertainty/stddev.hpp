@@ -3,6 +3,7 @@
 /// An alternative uncertainty measure: the inter-token standard deviation.
 
 #include <vita/backend/backend.hpp>
+#include <vita/config.hpp>
 
 namespace vita::uncertainty {
 
@@ -22,7 +23,7 @@ namespace vita::uncertainty {
 struct stddev
 {
     template <class Mean, class Variance>
-    auto operator()(const Mean&, const Variance& var) const
+    VITA_INLINE auto operator()(const Mean&, const Variance& var) const
     {
         using B = backend_for_t<Variance>;
         return B::sqrt(var);

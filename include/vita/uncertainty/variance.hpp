@@ -3,6 +3,7 @@
 /// The paper's uncertainty measure: the inter-token variance itself.
 
 #include <vita/backend/backend.hpp>
+#include <vita/config.hpp>
 
 namespace vita::uncertainty {
 
@@ -29,7 +30,7 @@ namespace vita::uncertainty {
 struct variance
 {
     template <class Mean, class Variance>
-    auto operator()(const Mean&, const Variance& var) const
+    VITA_INLINE auto operator()(const Mean&, const Variance& var) const
     {
         using B = backend_for_t<Variance>;
         return B::eval(var);

@@ -41,7 +41,7 @@ using bits_t = vita::detail::uint_of_t<T>;
 
 /// 1 if x is NaN or ±Inf, else 0: OR it over a loop (an integer reduction), test once after.
 template <class T>
-inline bits_t<T> non_finite_bits(T x)
+VITA_INLINE bits_t<T> non_finite_bits(T x)
 {
     return bits_t<T>(!is_finite(x));
 }
@@ -54,7 +54,7 @@ using ordered_key_t = std::make_signed_t<bits_t<T>>;
 /// magnitude bits flipped for negative x. A maximum over keys is an integer reduction, which
 /// compilers vectorise without -ffast-math (a floating-point max reduction they do not).
 template <class T>
-inline ordered_key_t<T> ordered_key(T x)
+VITA_INLINE ordered_key_t<T> ordered_key(T x)
 {
     const auto s = static_cast<ordered_key_t<T>>(to_bits(x));
     constexpr auto magnitude = std::numeric_limits<ordered_key_t<T>>::max();
@@ -63,7 +63,7 @@ inline ordered_key_t<T> ordered_key(T x)
 
 /// The inverse of `ordered_key`.
 template <class T>
-inline T from_ordered_key(ordered_key_t<T> key)
+VITA_INLINE T from_ordered_key(ordered_key_t<T> key)
 {
     constexpr auto magnitude = std::numeric_limits<ordered_key_t<T>>::max();
     return from_bits<T>(static_cast<bits_t<T>>(key ^ ((key >> (8 * sizeof(T) - 1)) & magnitude)));
@@ -77,13 +77,13 @@ struct lanes_backend
     template <class X>
     using scalar_type = typename X::value_type;
 
-    template <class T, int N> static shape_t shape(const lanes<T, N>&) { return {N}; }
-    template <class T, int N> static lanes<T, N> eval(const lanes<T, N>& x) { return x; }
-    template <class T, int N> static lanes<T, N> stop_gradient(const lanes<T, N>& x) { return x; }
-    template <class T, int N> static lanes<T, N> full_like(const lanes<T, N>&, double v) { return map(lanes<T, N>{}, [v](T) { return static_cast<T>(v); }); }
+    template <class T, int N> VITA_INLINE static shape_t shape(const lanes<T, N>&) { return {N}; }
+    template <class T, int N> VITA_INLINE static lanes<T, N> eval(const lanes<T, N>& x) { return x; }
+    template <class T, int N> VITA_INLINE static lanes<T, N> stop_gradient(const lanes<T, N>& x) { return x; }
+    template <class T, int N> VITA_INLINE static lanes<T, N> full_like(const lanes<T, N>&, double v) { return map(lanes<T, N>{}, [v](T) { return static_cast<T>(v); }); }
 
     template <class T, int N>
-    static double item(const lanes<T, N>& x)
+    VITA_INLINE static double item(const lanes<T, N>& x)
     {
         if (N != 1)
             throw shape_error("item: expected a single value but got " + std::to_string(N) + " lanes");
@@ -91,7 +91,7 @@ struct lanes_backend
     }
 
     template <class T, int N>
-    static bool all_finite(const lanes<T, N>& x)
+    VITA_INLINE static bool all_finite(const lanes<T, N>& x)
     {
         bool ok = true;
         for (int i = 0; i < N; ++i)
@@ -100,7 +100,7 @@ struct lanes_backend
     }
 
     template <class T, int N, class F>
-    static lanes<T, N> map(const lanes<T, N>& x, F f)
+    VITA_INLINE static lanes<T, N> map(const lanes<T, N>& x, F f)
     {
         lanes<T, N> out;
         for (int i = 0; i < N; ++i)
@@ -108,19 +108,19 @@ struct lanes_backend
         return out;
     }
 
-    template <class T, int N> static lanes<T, N> neg(const lanes<T, N>& x) { return map(x, [](T a) { return -a; }); }
-    template <class T, int N> static lanes<T, N> exp(const lanes<T, N>& x) { return map(x, [](T a) { return exp_no_libm(a); }); }
-    template <class T, int N> static lanes<T, N> log(const lanes<T, N>& x) { return map(x, [](T a) { return std::log(a); }); }
-    template <class T, int N> static lanes<T, N> log1p(const lanes<T, N>& x) { return map(x, [](T a) { return std::log1p(a); }); }
-    template <class T, int N> static lanes<T, N> abs(const lanes<T, N>& x) { return map(x, [](T a) { return std::abs(a); }); }
-    template <class T, int N> static lanes<T, N> sqrt(const lanes<T, N>& x) { return map(x, [](T a) { return std::sqrt(a); }); }
-    template <class T, int N> static lanes<T, N> square(const lanes<T, N>& x) { return map(x, [](T a) { return a * a; }); }
-    template <class T, int N> static lanes<T, N> sign(const lanes<T, N>& x) { return map(x, [](T a) { return static_cast<T>((T(0) < a) - (a < T(0))); }); }
-    template <class T, int N> static lanes<T, N> pow(const lanes<T, N>& x, double p) { return map(x, [e = static_cast<T>(p)](T a) { return std::pow(a, e); }); }
+    template <class T, int N> VITA_INLINE static lanes<T, N> neg(const lanes<T, N>& x) { return map(x, [](T a) { return -a; }); }
+    template <class T, int N> VITA_INLINE static lanes<T, N> exp(const lanes<T, N>& x) { return map(x, [](T a) { return exp_no_libm(a); }); }
+    template <class T, int N> VITA_INLINE static lanes<T, N> log(const lanes<T, N>& x) { return map(x, [](T a) { return std::log(a); }); }
+    template <class T, int N> VITA_INLINE static lanes<T, N> log1p(const lanes<T, N>& x) { return map(x, [](T a) { return std::log1p(a); }); }
+    template <class T, int N> VITA_INLINE static lanes<T, N> abs(const lanes<T, N>& x) { return map(x, [](T a) { return std::abs(a); }); }
+    template <class T, int N> VITA_INLINE static lanes<T, N> sqrt(const lanes<T, N>& x) { return map(x, [](T a) { return std::sqrt(a); }); }
+    template <class T, int N> VITA_INLINE static lanes<T, N> square(const lanes<T, N>& x) { return map(x, [](T a) { return a * a; }); }
+    template <class T, int N> VITA_INLINE static lanes<T, N> sign(const lanes<T, N>& x) { return map(x, [](T a) { return static_cast<T>((T(0) < a) - (a < T(0))); }); }
+    template <class T, int N> VITA_INLINE static lanes<T, N> pow(const lanes<T, N>& x, double p) { return map(x, [e = static_cast<T>(p)](T a) { return std::pow(a, e); }); }
 
     /// σ(x) = 1 / (1 + e^{−x}) as e^{min(x,0)} / (1 + e^{−|x|}), selected on the sign bit.
     template <class T, int N>
-    static lanes<T, N> sigmoid(const lanes<T, N>& x)
+    VITA_INLINE static lanes<T, N> sigmoid(const lanes<T, N>& x)
     {
         return map(x, [](T a) {
             const T e = exp_no_libm(-std::abs(a));
@@ -129,38 +129,38 @@ struct lanes_backend
     }
 
     template <class T, int N>
-    static lanes<T, N> log_sigmoid(const lanes<T, N>& x)
+    VITA_INLINE static lanes<T, N> log_sigmoid(const lanes<T, N>& x)
     {
         return map(x, [](T a) { return std::min(a, T(0)) - std::log1p(exp_no_libm(-std::abs(a))); });
     }
 
     template <class T, int N>
-    static lanes<T, N> clamp(const lanes<T, N>& x, double lo, double hi)
+    VITA_INLINE static lanes<T, N> clamp(const lanes<T, N>& x, double lo, double hi)
     {
         return map(x, [l = static_cast<T>(lo), h = static_cast<T>(hi)](T a) { return std::min(std::max(a, l), h); });
     }
 
-    template <class A, class Bv> static auto add(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto w) { return u + w; }); }
-    template <class A, class Bv> static auto sub(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto w) { return u - w; }); }
-    template <class A, class Bv> static auto mul(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto w) { return u * w; }); }
-    template <class A, class Bv> static auto div(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto w) { return u / w; }); }
-    template <class A, class Bv> static auto maximum(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto w) { return std::max(u, w); }); }
-    template <class A, class Bv> static auto minimum(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto w) { return std::min(u, w); }); }
+    template <class A, class Bv> VITA_INLINE static auto add(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto w) { return u + w; }); }
+    template <class A, class Bv> VITA_INLINE static auto sub(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto w) { return u - w; }); }
+    template <class A, class Bv> VITA_INLINE static auto mul(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto w) { return u * w; }); }
+    template <class A, class Bv> VITA_INLINE static auto div(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto w) { return u / w; }); }
+    template <class A, class Bv> VITA_INLINE static auto maximum(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto w) { return std::max(u, w); }); }
+    template <class A, class Bv> VITA_INLINE static auto minimum(const A& a, const Bv& b) { return zip(a, b, [](auto u, auto w) { return std::min(u, w); }); }
 
     template <class T, int N>
-    static lanes<T, N> greater(const lanes<T, N>& x, double s)
+    VITA_INLINE static lanes<T, N> greater(const lanes<T, N>& x, double s)
     {
         return map(x, [c = static_cast<T>(s)](T a) { return a > c ? T(1) : T(0); });
     }
 
     template <class T, int N>
-    static lanes<T, N> equal(const lanes<T, N>& x, double s)
+    VITA_INLINE static lanes<T, N> equal(const lanes<T, N>& x, double s)
     {
         return map(x, [c = static_cast<T>(s)](T a) { return a == c ? T(1) : T(0); });
     }
 
     template <class T, int N>
-    static lanes<T, N> where(const lanes<T, N>& mask, const lanes<T, N>& a, const lanes<T, N>& b)
+    VITA_INLINE static lanes<T, N> where(const lanes<T, N>& mask, const lanes<T, N>& a, const lanes<T, N>& b)
     {
         lanes<T, N> out;
         for (int i = 0; i < N; ++i)
@@ -171,7 +171,7 @@ struct lanes_backend
 private:
     /// lanes ∘ lanes, lanes ∘ double or double ∘ lanes, lane by lane in T.
     template <class A, class Bv, class Op>
-    static auto zip(const A& a, const Bv& b, Op op)
+    VITA_INLINE static auto zip(const A& a, const Bv& b, Op op)
     {
         if constexpr (std::is_arithmetic_v<A>) {
             using T = typename Bv::value_type;
