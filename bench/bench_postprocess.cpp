@@ -112,13 +112,7 @@ void fused_reuse(benchmark::State& state)
 void fused_baseline_isa(benchmark::State& state)
 {
     const vita::isa::scoped_limit baseline{vita::isa::level::baseline};
-    vita::pipeline::postprocess_result<std::vector<float>> out;
-    for (auto _ : state) {
-        out = post.fused(inputs().semantic.data(), inputs().geometric.data(), {K, H, W}, std::move(out));
-        benchmark::DoNotOptimize(out.traversability.data());
-        benchmark::ClobberMemory();
-    }
-    state.SetItemsProcessed(state.iterations() * H * W);
+    fused_reuse(state);
 }
 
 /// A lower bound for any implementation: read the 5 input maps once and write the 4 output maps

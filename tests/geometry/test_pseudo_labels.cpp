@@ -62,6 +62,18 @@ pseudo_labels_result<image<T>> run(const vita::test::rendering& scene, bool inve
     return run<T>(labeler, scene, inverse, scene.mask(surface::ground));
 }
 
+/// The largest |difference| between the slope or elevation risks of two results of one scene.
+template <class T>
+double largest_risk_difference(const pseudo_labels_result<image<T>>& a, const pseudo_labels_result<image<T>>& b)
+{
+    double worst = 0;
+    for (std::size_t i = 0; i < a.slope.values.size(); ++i) {
+        worst = std::max<double>(worst, std::abs(a.slope.values[i] - b.slope.values[i]));
+        worst = std::max<double>(worst, std::abs(a.elevation.values[i] - b.elevation.values[i]));
+    }
+    return worst;
+}
+
 struct stats
 {
     double max = 0, sum = 0;
@@ -319,12 +331,7 @@ TEMPLATE_TEST_CASE("rescaling the input does not change the output", "[geometry]
         for (const double k : {0.01, 7.3, 1000.0}) {
             INFO("scale " << k);
             const auto scaled = run<TestType>(paper_pseudo_labeler{}, scene, inverse, mask, k);
-            double worst = 0;
-            for (std::size_t i = 0; i < scaled.slope.values.size(); ++i) {
-                worst = std::max<double>(worst, std::abs(scaled.slope.values[i] - reference.slope.values[i]));
-                worst = std::max<double>(worst, std::abs(scaled.elevation.values[i] - reference.elevation.values[i]));
-            }
-            CHECK(worst < (std::is_same_v<TestType, float> ? 1e-4 : 1e-9));
+            CHECK(largest_risk_difference(scaled, reference) < (std::is_same_v<TestType, float> ? 1e-4 : 1e-9));
             CHECK(scaled.valid.values == reference.valid.values);
         }
     }
@@ -347,12 +354,7 @@ TEMPLATE_TEST_CASE("every instruction-set copy of the per-pixel loops gives the 
             INFO((inverse ? "inverse depth, " : "depth, ") << vita::isa::to_string(vita::isa::active()));
             const auto labels = run<TestType>(paper_pseudo_labeler{}, scene, inverse, mask);
             // the copies differ only where a compiler contracts a multiply-add into one FMA
-            double worst = 0;
-            for (std::size_t i = 0; i < labels.slope.values.size(); ++i) {
-                worst = std::max<double>(worst, std::abs(labels.slope.values[i] - reference.slope.values[i]));
-                worst = std::max<double>(worst, std::abs(labels.elevation.values[i] - reference.elevation.values[i]));
-            }
-            CHECK(worst < (std::is_same_v<TestType, float> ? 1e-5 : 1e-12));
+            CHECK(largest_risk_difference(labels, reference) < (std::is_same_v<TestType, float> ? 1e-5 : 1e-12));
             CHECK(labels.valid.values == reference.valid.values);
             CHECK(labels.valid_pixels == reference.valid_pixels);
             CHECK(labels.median_inverse_depth == reference.median_inverse_depth);
