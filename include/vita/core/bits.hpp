@@ -11,7 +11,7 @@
 #include <cstring>
 #include <type_traits>
 
-#include <vita/core/isa.hpp>
+#include <vita/config.hpp>
 
 namespace vita::detail {
 

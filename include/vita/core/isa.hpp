@@ -33,7 +33,6 @@
 
 #include <cstdlib>
 #include <cstring>
-#include <utility>
 
 #include <vita/config.hpp>
 

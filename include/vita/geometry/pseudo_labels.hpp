@@ -207,18 +207,15 @@ struct pseudo_labeler
         const auto px = make_buffer_for_overwrite<T>(size), py = make_buffer_for_overwrite<T>(size);
         const auto pz = make_buffer_for_overwrite<T>(size), selected = make_buffer_for_overwrite<T>(size);
         isa::run([&]() VITA_INLINE_LAMBDA {
-            // the mask as 0/1 in T first: a loop that mixes its integer type with T does not vectorise
-            const Mask* __restrict mask = traversable.data;
-            T* __restrict sel = selected.get();
-            for (std::int64_t i = 0; i < n; ++i)
-                sel[i] = mask[i] != 0 ? T(1) : T(0);
-        });
-        isa::run([&]() VITA_INLINE_LAMBDA {
             T* __restrict d = inv.get();
             T* __restrict x = px.get();
             T* __restrict y = py.get();
             T* __restrict z = pz.get();
             T* __restrict sel = selected.get();
+            // the mask as 0/1 in T first: a loop that mixes its integer type with T does not vectorise
+            const Mask* __restrict mask = traversable.data;
+            for (std::int64_t i = 0; i < n; ++i)
+                sel[i] = mask[i] != 0 ? T(1) : T(0);
             const auto project = point;  // loop invariants as locals, which the vectoriser needs
             const T k = scale_factor;
             const auto width = static_cast<std::int32_t>(cols);  // checked above: < 2^31

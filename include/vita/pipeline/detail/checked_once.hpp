@@ -9,7 +9,7 @@
 #include <type_traits>
 #include <utility>
 
-#include <vita/core/isa.hpp>
+#include <vita/config.hpp>
 
 namespace vita::pipeline::detail {
 
