@@ -5,7 +5,8 @@
 // include it in vita::test::all_makers. It is also the worked example of docs/backends.md.
 //
 // The backend is deliberately plain: one loop per primitive, reductions accumulated in double like
-// the library's host backends, and errors thrown as vita::shape_error.
+// the library's host backends, and its argument errors worded by <vita/backend/primitive_checks.hpp>
+// like every other backend's.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include <vita/backend/backend.hpp>
+#include <vita/backend/primitive_checks.hpp>
 #include <vita/backend/scalar_math.hpp>
 #include <vita/core/error.hpp>
 #include <vita/core/shape.hpp>
@@ -51,9 +53,7 @@ struct vector_backend
     template <class T, class U>
     static vec_tensor<T> from_host(const std::vector<U>& values, const shape_t& s, const vec_tensor<T>&)
     {
-        if (numel(s) != static_cast<std::int64_t>(values.size()))
-            throw shape_error("from_host: " + std::to_string(values.size()) + " values do not fill shape " +
-                              to_string(s));
+        backend::detail::check_fill(values.size(), s);
         return {s, std::vector<T>(values.begin(), values.end())};
     }
 
@@ -66,15 +66,14 @@ struct vector_backend
     template <class T>
     static double item(const vec_tensor<T>& x)
     {
-        if (x.data.size() != 1)
-            throw shape_error("item: expected a single value but got shape " + to_string(x.shape));
+        backend::detail::check_single(x.shape);
         return static_cast<double>(x.data[0]);
     }
 
     template <class T>
     static bool all_finite(const vec_tensor<T>& x)
     {
-        return std::all_of(x.data.begin(), x.data.end(), [](T v) { return std::isfinite(v); });
+        return backend::detail::all_finite(x.data.data(), x.data.size());
     }
 
     // --- element-wise -------------------------------------------------------------------------
@@ -161,12 +160,7 @@ struct vector_backend
     static vec_tensor<T> expand(const vec_tensor<T>& x, int axis, const Like& like)
     {
         const shape_t ls = like.shape;
-        const int a = normalize(axis, ls.size());
-        shape_t expect = ls;
-        expect.erase(expect.begin() + a);
-        if (x.shape != expect)
-            throw shape_error("expand: x has shape " + to_string(x.shape) + " but expected " + to_string(expect) +
-                              " to expand along axis " + std::to_string(a) + " to " + to_string(ls));
+        const int a = backend::detail::check_expand(x.shape, axis, ls);
         const auto [outer, n, inner] = split(ls, a);
         vec_tensor<T> out{ls, std::vector<T>(static_cast<std::size_t>(numel(ls)))};
         for (std::int64_t o = 0; o < outer; ++o)
@@ -180,9 +174,7 @@ struct vector_backend
     static vec_tensor<T> expand_trailing(const vec_tensor<T>& x, const Like& like)
     {
         const shape_t& ls = like.shape;
-        if (x.shape.size() > ls.size() || !std::equal(x.shape.begin(), x.shape.end(), ls.begin()))
-            throw shape_error("expand_trailing: x has shape " + to_string(x.shape) + " which is not a prefix of " +
-                              to_string(ls));
+        backend::detail::check_trailing(x.shape, ls);
         const auto repeat = static_cast<std::size_t>(numel(ls) / std::max<std::int64_t>(numel(x.shape), 1));
         vec_tensor<T> out{ls, std::vector<T>(static_cast<std::size_t>(numel(ls)))};
         for (std::size_t i = 0; i < out.data.size(); ++i)
@@ -251,14 +243,7 @@ private:
         std::int64_t outer, n, inner;
     };
 
-    static int normalize(int axis, std::size_t rank)
-    {
-        const int r = static_cast<int>(rank);
-        const int a = axis < 0 ? axis + r : axis;
-        if (a < 0 || a >= r)
-            throw shape_error("axis " + std::to_string(axis) + " is out of range for rank " + std::to_string(r));
-        return a;
-    }
+    static int normalize(int axis, std::size_t rank) { return backend::detail::normalize_axis(axis, rank); }
 
     static extents split(const shape_t& s, int axis)
     {
@@ -273,16 +258,13 @@ private:
     template <class T>
     static void same(const vec_tensor<T>& a, const vec_tensor<T>& b, const char* what)
     {
-        if (a.shape != b.shape)
-            throw shape_error(std::string(what) + ": operands have shapes " + to_string(a.shape) + " and " +
-                              to_string(b.shape));
+        backend::detail::check_operands(a.shape, b.shape, what);
     }
 
     template <class T>
     static void nonempty(const vec_tensor<T>& x, const char* what)
     {
-        if (x.data.empty())
-            throw shape_error(std::string(what) + ": the array is empty");
+        backend::detail::check_nonempty(static_cast<std::int64_t>(x.data.size()), what);
     }
 
     template <class A, class Bv, class Op>

@@ -4,9 +4,15 @@
 /// (the primitives, see docs/backends.md and <vita/backend/contract.hpp>) operate on values of
 /// type `T`. Each backend header specialises `vita::backend_for`; users may specialise it for a
 /// backend of their own, exactly as Eigen's `NumTraits` or fmt's `formatter` are specialised.
+///
+/// Deduction also checks the contract: the first `backend_for_t<T>` of a type runs
+/// `backend::check_deduced_backend<B, T>()`, so a backend that lacks a primitive fails with a
+/// sentence naming it at the user's call, not deep inside an algorithm.
 
 #include <type_traits>
 
+#include <vita/backend/contract.hpp>
+#include <vita/backend/static_rank.hpp>
 #include <vita/config.hpp>
 
 namespace vita {
@@ -33,6 +39,17 @@ struct no_backend
     using type = void;
 };
 
+/// True unless `T` has a backend that breaks the contract (whose check fails in a sentence).
+template <class T, bool = has_backend<T>::value>
+struct satisfies_contract : std::true_type
+{
+};
+template <class T>
+struct satisfies_contract<T, true>
+    : std::bool_constant<backend::check_deduced_backend<typename backend_for<T>::type, T>()>
+{
+};
+
 template <class T>
 struct require_backend
 {
@@ -43,6 +60,9 @@ struct require_backend
                   "(see docs/backends.md)");
 #endif
     using type = typename std::conditional_t<has_backend<T>::value, backend_for<T>, no_backend>::type;
+#ifndef VITA_DISABLE_TYPE_CHECKS
+    static_assert(satisfies_contract<T>::value);
+#endif
 };
 
 }  // namespace detail
@@ -65,16 +85,3 @@ using scalar_t = typename backend_for_t<T>::template scalar_type<std::remove_cv_
 
 }  // namespace vita
 
-namespace vita {
-
-/// The rank of `X` when its type fixes it (Eigen tensors), else −1 (xtensor, torch: run-time rank).
-/// Backends with compile-time ranks specialise it.
-template <class X, class Enable = void>
-struct static_rank : std::integral_constant<int, -1>
-{
-};
-
-template <class X>
-inline constexpr int static_rank_v = static_rank<std::remove_cv_t<std::remove_reference_t<X>>>::value;
-
-}  // namespace vita

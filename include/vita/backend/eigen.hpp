@@ -56,6 +56,10 @@ inline constexpr int eigen_rank_v = Eigen::internal::traits<X>::NumDimensions;
 /// Primitives over row-major Eigen tensors (see docs/backends.md for the contract).
 struct eigen
 {
+    /// Checked by tests/backend/test_contract.cpp for every value type it serves: deduction skips
+    /// the contract check (<vita/backend/contract.hpp>).
+    static constexpr bool verified_contract = true;
+
     template <class X>
     using scalar_type = detail::eigen_scalar_t<X>;
 
@@ -99,9 +103,9 @@ struct eigen
     static auto from_host(const std::vector<T>& values, const shape_t& shape, const X&)
     {
         constexpr int N = detail::eigen_rank_v<X>;
-        if (static_cast<int>(shape.size()) != N || vita::numel(shape) != static_cast<std::int64_t>(values.size()))
-            throw shape_error("from_host: " + std::to_string(values.size()) + " values do not fill shape " +
-                              to_string(shape) + " of rank " + std::to_string(N));
+        detail::check_fill(values.size(), shape);
+        if (static_cast<int>(shape.size()) != N)
+            throw shape_error("from_host: shape " + to_string(shape) + " is not of rank " + std::to_string(N));
         std::array<Eigen::Index, N> dims{};
         for (int i = 0; i < N; ++i)
             dims[i] = shape[i];
@@ -121,15 +125,14 @@ struct eigen
     template <class X>
     static double item(const X& x)
     {
-        if (x.size() != 1)
-            throw shape_error("item: expected a single value but got shape " + to_string(shape(x)));
+        detail::check_single(shape(x));
         return static_cast<double>(x.data()[0]);
     }
 
     template <class X>
     static bool all_finite(const X& x)
     {
-        return std::all_of(x.data(), x.data() + x.size(), [](auto v) { return std::isfinite(v); });
+        return detail::all_finite(x.data(), static_cast<std::size_t>(x.size()));
     }
 
     template <class X>
@@ -286,12 +289,7 @@ struct eigen
         constexpr int N = detail::eigen_rank_v<Like>;
         static_assert(detail::eigen_rank_v<X> + 1 == N, "vita: expand needs x of rank one less than like");
         const auto ls = shape(like);
-        const int a = detail::normalize_axis(axis, ls.size());
-        shape_t expect = ls;
-        expect.erase(expect.begin() + a);
-        if (shape(x) != expect)
-            throw shape_error("expand: x has shape " + to_string(shape(x)) + " but expected " + to_string(expect) +
-                              " to expand along axis " + std::to_string(a) + " to " + to_string(ls));
+        const int a = detail::check_expand(shape(x), axis, ls);
         std::array<Eigen::Index, N> reshaped{}, bcast{};
         for (int i = 0, j = 0; i < N; ++i) {
             reshaped[i] = i == a ? 1 : x.dimension(j++);
@@ -334,9 +332,7 @@ struct eigen
         constexpr int M = detail::eigen_rank_v<X>;
         static_assert(M <= N, "vita: expand_trailing needs x of rank at most that of like");
         const auto ls = shape(like);
-        if (shape(x) != shape_t(ls.begin(), ls.begin() + M))
-            throw shape_error("expand_trailing: x has shape " + to_string(shape(x)) + " which is not a prefix of " +
-                              to_string(ls));
+        detail::check_trailing(shape(x), ls);
         std::array<Eigen::Index, N> reshaped{}, bcast{};
         for (int i = 0; i < N; ++i) {
             reshaped[i] = i < M ? ls[i] : 1;
@@ -389,17 +385,14 @@ private:
     template <class X>
     static void nonempty(const X& x, const char* what)
     {
-        if (x.size() == 0)
-            throw shape_error(std::string(what) + ": the tensor is empty");
+        detail::check_nonempty(x.size(), what);
     }
 
     template <class A, class Bv>
     static void check_same(const A& a, const Bv& b, const char* what)
     {
         static_assert(std::is_same_v<scalar_type<A>, scalar_type<Bv>>, "vita: operands must have the same element type");
-        if (shape(a) != shape(b))
-            throw shape_error(std::string(what) + ": operands have shapes " + to_string(shape(a)) + " and " +
-                              to_string(shape(b)));
+        detail::check_operands(shape(a), shape(b), what);
     }
 
     template <class X>

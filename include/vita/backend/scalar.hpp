@@ -23,6 +23,13 @@ namespace vita::backend {
 /// Element-wise primitives over `float` and `double`.
 struct scalar
 {
+    /// Checked by tests/backend/test_contract.cpp for every value type it serves: deduction skips
+    /// the contract check (<vita/backend/contract.hpp>).
+    static constexpr bool verified_contract = true;
+
+    /// Only the element-wise part of the contract (values of a fixed shape).
+    static constexpr bool elementwise_only = true;
+
     template <class X>
     using scalar_type = X;
 

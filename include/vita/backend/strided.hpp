@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include <vita/backend/primitive_checks.hpp>
 #include <vita/core/error.hpp>
 #include <vita/core/shape.hpp>
 
@@ -30,16 +31,6 @@ struct axis_split
             inner *= shape[i];
     }
 };
-
-/// Normalises a possibly negative axis (−1 is the last) against `rank`.
-inline int normalize_axis(int axis, std::size_t rank)
-{
-    const int r = static_cast<int>(rank);
-    const int a = axis < 0 ? axis + r : axis;
-    if (a < 0 || a >= r)
-        throw shape_error("axis " + std::to_string(axis) + " is out of range for rank " + std::to_string(r));
-    return a;
-}
 
 /// out[o, i] = 1 at the first k minimising in[o, k, i], else 0 (NaN never wins).
 template <class T>

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <vita/backend/backend.hpp>
+#include <vita/backend/primitive_checks.hpp>
 #include <vita/core/error.hpp>
 #include <vita/core/shape.hpp>
 
@@ -25,6 +26,10 @@ namespace vita::backend {
 /// Primitives over `torch::Tensor` (see docs/backends.md for the contract).
 struct torch
 {
+    /// Checked by tests/backend/test_contract.cpp for every value type it serves: deduction skips
+    /// the contract check (<vita/backend/contract.hpp>).
+    static constexpr bool verified_contract = true;
+
     /// The element type is a run-time property of a tensor (its dtype); code that needs a
     /// compile-time type names it, as in `to_host<double>(x)`.
     template <class X>
@@ -61,9 +66,7 @@ struct torch
     template <class T>
     static tensor_type from_host(const std::vector<T>& values, const shape_t& shape, const tensor_type& like)
     {
-        if (vita::numel(shape) != static_cast<std::int64_t>(values.size()))
-            throw shape_error("from_host: " + std::to_string(values.size()) + " values do not fill shape " +
-                              to_string(shape));
+        detail::check_fill(values.size(), shape);
         return ::torch::from_blob(const_cast<T*>(values.data()), shape, dtype_of<T>())
             .to(like.options().requires_grad(false), /*non_blocking=*/false, /*copy=*/true);
     }
@@ -72,8 +75,7 @@ struct torch
 
     static double item(const tensor_type& x)
     {
-        if (x.numel() != 1)
-            throw shape_error("item: expected a single value but got shape " + to_string(shape(x)));
+        detail::check_single(shape(x));
         return x.item<double>();
     }
 
@@ -145,13 +147,7 @@ struct torch
 
     static tensor_type expand(const tensor_type& x, int axis, const tensor_type& like)
     {
-        const auto ls = shape(like);
-        const auto a = static_cast<int>(normalize(axis, static_cast<int>(ls.size())));
-        shape_t expect = ls;
-        expect.erase(expect.begin() + a);
-        if (shape(x) != expect)
-            throw shape_error("expand: x has shape " + to_string(shape(x)) + " but expected " + to_string(expect) +
-                              " to expand along axis " + std::to_string(a) + " to " + to_string(ls));
+        const int a = detail::check_expand(shape(x), axis, shape(like));
         return x.unsqueeze(a).expand(like.sizes());
     }
 
@@ -171,9 +167,7 @@ struct torch
     {
         const auto ls = shape(like);
         const auto xs = shape(x);
-        if (xs.size() > ls.size() || xs != shape_t(ls.begin(), ls.begin() + xs.size()))
-            throw shape_error("expand_trailing: x has shape " + to_string(xs) + " which is not a prefix of " +
-                              to_string(ls));
+        detail::check_trailing(xs, ls);
         shape_t reshaped(ls.size(), 1);
         std::copy(xs.begin(), xs.end(), reshaped.begin());
         return x.reshape(reshaped).expand(like.sizes());
@@ -206,25 +200,18 @@ private:
     static void same(const tensor_type& a, const tensor_type& b, const char* what)
     {
         if (!a.sizes().equals(b.sizes()))
-            throw shape_error(std::string(what) + ": operands have shapes " + to_string(shape(a)) + " and " +
-                              to_string(shape(b)));
+            detail::check_operands(shape(a), shape(b), what);
     }
 
     static void nonempty(const tensor_type& x, const char* what)
     {
-        if (x.numel() == 0)
-            throw shape_error(std::string(what) + ": the tensor is empty");
+        detail::check_nonempty(x.numel(), what);
     }
 
-    static std::int64_t normalize(int axis, int rank)
+    static std::int64_t checked_axis(const tensor_type& x, int axis)
     {
-        const int a = axis < 0 ? axis + rank : axis;
-        if (a < 0 || a >= rank)
-            throw shape_error("axis " + std::to_string(axis) + " is out of range for rank " + std::to_string(rank));
-        return a;
+        return detail::normalize_axis(axis, static_cast<std::size_t>(x.dim()));
     }
-
-    static std::int64_t checked_axis(const tensor_type& x, int axis) { return normalize(axis, static_cast<int>(x.dim())); }
 };
 
 }  // namespace vita::backend

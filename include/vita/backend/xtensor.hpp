@@ -38,6 +38,10 @@ namespace vita::backend {
 /// Primitives over xtensor expressions (see docs/backends.md for the contract).
 struct xtensor
 {
+    /// Checked by tests/backend/test_contract.cpp for every value type it serves: deduction skips
+    /// the contract check (<vita/backend/contract.hpp>).
+    static constexpr bool verified_contract = true;
+
     template <class X>
     using scalar_type = std::remove_const_t<typename std::decay_t<X>::value_type>;
 
@@ -78,9 +82,7 @@ struct xtensor
     template <class X, class T>
     static auto from_host(const std::vector<T>& values, const shape_t& shape, const X&)
     {
-        if (vita::numel(shape) != static_cast<std::int64_t>(values.size()))
-            throw shape_error("from_host: " + std::to_string(values.size()) + " values do not fill shape " +
-                              to_string(shape));
+        detail::check_fill(values.size(), shape);
         array<scalar_type<X>> out = array<scalar_type<X>>::from_shape(std::vector<std::size_t>(shape.begin(), shape.end()));
         std::transform(values.begin(), values.end(), out.data(), [](T v) { return static_cast<scalar_type<X>>(v); });
         return out;
@@ -97,8 +99,7 @@ struct xtensor
     template <class X>
     static double item(const X& x)
     {
-        if (x.size() != 1)
-            throw shape_error("item: expected a single value but got shape " + to_string(shape(x)));
+        detail::check_single(shape(x));
         return static_cast<double>(*eval(x).data());
     }
 
@@ -106,7 +107,7 @@ struct xtensor
     static bool all_finite(const X& x)
     {
         const auto e = eval(x);
-        return std::all_of(e.data(), e.data() + e.size(), [](auto v) { return std::isfinite(v); });
+        return detail::all_finite(e.data(), e.size());
     }
 
     template <class X>
@@ -232,13 +233,7 @@ struct xtensor
     template <class X, class Like>
     static auto expand(const X& x, int axis, const Like& like)
     {
-        const auto ls = shape(like);
-        const int a = detail::normalize_axis(axis, ls.size());
-        shape_t expect = ls;
-        expect.erase(expect.begin() + a);
-        if (shape(x) != expect)
-            throw shape_error("expand: x has shape " + to_string(shape(x)) + " but expected " + to_string(expect) +
-                              " to expand along axis " + std::to_string(a) + " to " + to_string(ls));
+        const int a = detail::check_expand(shape(x), axis, shape(like));
         return eval(xt::broadcast(xt::expand_dims(x, static_cast<std::size_t>(a)), like.shape()));
     }
 
@@ -272,9 +267,7 @@ struct xtensor
     {
         const auto ls = shape(like);
         const auto xs = shape(x);
-        if (xs.size() > ls.size() || xs != shape_t(ls.begin(), ls.begin() + xs.size()))
-            throw shape_error("expand_trailing: x has shape " + to_string(xs) + " which is not a prefix of " +
-                              to_string(ls));
+        detail::check_trailing(xs, ls);
         std::vector<std::size_t> reshaped(ls.size(), 1);
         std::copy(xs.begin(), xs.end(), reshaped.begin());
         auto e = eval(x);
@@ -337,8 +330,7 @@ private:
     template <class X>
     static void nonempty(const X& x, const char* what)
     {
-        if (x.size() == 0)
-            throw shape_error(std::string(what) + ": the array is empty");
+        detail::check_nonempty(static_cast<std::int64_t>(x.size()), what);
     }
 
     template <class X>
@@ -350,9 +342,7 @@ private:
     template <class A, class Bv>
     static void check_same(const A& a, const Bv& b, const char* what)
     {
-        if (shape(a) != shape(b))
-            throw shape_error(std::string(what) + ": operands have shapes " + to_string(shape(a)) + " and " +
-                              to_string(shape(b)));
+        detail::check_operands(shape(a), shape(b), what);
     }
 };
 

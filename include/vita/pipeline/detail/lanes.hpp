@@ -74,6 +74,13 @@ using vita::detail::exp_no_libm;
 /// The element-wise primitives over lanes<T, N> (the element-wise part of docs/backends.md).
 struct lanes_backend
 {
+    /// Checked by tests/backend/test_contract.cpp for every value type it serves: deduction skips
+    /// the contract check (<vita/backend/contract.hpp>).
+    static constexpr bool verified_contract = true;
+
+    /// Only the element-wise part of the contract (values of a fixed shape).
+    static constexpr bool elementwise_only = true;
+
     template <class X>
     using scalar_type = typename X::value_type;
 
