@@ -15,7 +15,8 @@
 #include <vita/backend/eigen.hpp>
 #include <vita/core/memory.hpp>
 #include <vita/backend/xtensor.hpp>
-#include <vita/strategy/pdt.hpp>
+#include <vita/loss/pdt.hpp>
+#include <vita/strategy/independent.hpp>
 #ifdef VITA_WITH_TORCH
 #include <ATen/Parallel.h>
 #include <vita/backend/torch.hpp>
@@ -51,9 +52,9 @@ void eigen_analytic(benchmark::State& state)
     const auto& d = data();
     const auto x = vita::backend::eigen::view(d.logits.data(), std::array<Eigen::Index, 4>{1, K, H, W});
     const auto y = vita::backend::eigen::view(d.target.data(), std::array<Eigen::Index, 3>{1, H, W});
-    const vita::strategy::pdt pdt;
+    const vita::loss::pdt pdt;
     for (auto _ : state)
-        benchmark::DoNotOptimize(pdt.value_and_grad(x, y));
+        benchmark::DoNotOptimize(vita::strategy::independent{}.value_and_grad(pdt, x, y));
 }
 
 void xtensor_analytic(benchmark::State& state)
@@ -61,9 +62,9 @@ void xtensor_analytic(benchmark::State& state)
     const auto& d = data();
     const auto x = vita::backend::xtensor::view(d.logits.data(), {1, K, H, W});
     const auto y = vita::backend::xtensor::view(d.target.data(), {1, H, W});
-    const vita::strategy::pdt pdt;
+    const vita::loss::pdt pdt;
     for (auto _ : state)
-        benchmark::DoNotOptimize(pdt.value_and_grad(x, y));
+        benchmark::DoNotOptimize(vita::strategy::independent{}.value_and_grad(pdt, x, y));
 }
 
 #ifdef VITA_WITH_TORCH
@@ -73,10 +74,10 @@ void torch_analytic(benchmark::State& state)
     const auto& d = data();
     const auto x = vita::backend::torch::view(d.logits.data(), {1, K, H, W});
     const auto y = vita::backend::torch::view(d.target.data(), {1, H, W});
-    const vita::strategy::pdt pdt;
+    const vita::loss::pdt pdt;
     torch::NoGradGuard no_grad;
     for (auto _ : state)
-        benchmark::DoNotOptimize(pdt.value_and_grad(x, y));
+        benchmark::DoNotOptimize(vita::strategy::independent{}.value_and_grad(pdt, x, y));
 }
 
 void torch_autograd(benchmark::State& state)
@@ -84,10 +85,10 @@ void torch_autograd(benchmark::State& state)
     at::set_num_threads(1);
     const auto& d = data();
     const auto y = vita::backend::torch::view(d.target.data(), {1, H, W});
-    const vita::strategy::pdt pdt;
+    const vita::loss::pdt pdt;
     for (auto _ : state) {
         auto x = vita::backend::torch::view(d.logits.data(), {1, K, H, W}).clone().set_requires_grad(true);
-        pdt(x, y).backward();
+        vita::strategy::independent{}(pdt, x, y).backward();
         benchmark::DoNotOptimize(x.grad());
     }
 }

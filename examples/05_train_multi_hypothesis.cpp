@@ -1,5 +1,7 @@
 // Trains three hypotheses on one ambiguous label with each multi-hypothesis strategy, without
-// autograd: every loss and strategy gives its analytic gradient (value_and_grad) on Eigen.
+// autograd: every loss and strategy gives its analytic gradient (value_and_grad) on Eigen. Each
+// run is one expression, strategy ∘ per-hypothesis loss: the paper's L_sem is `independent` over
+// the PDT loss, and WTA over the same PDT perspectives is a change of strategy.
 //
 // The label has a safe region, a hazardous region and an ambiguous band in between where the
 // annotation is a coin flip from row to row. Each hypothesis is a per-column logit (shared by the
@@ -50,13 +52,17 @@ logits train(Step value_and_grad, int steps = 300, double rate = 20.0)
     return x;
 }
 
-void report(const char* name, const logits& x)
+/// Prints the positive rate of each hypothesis and the mean variance on the band; returns the rates.
+std::vector<double> report(const char* name, const logits& x)
 {
     const auto moments = vita::uncertainty::moments_of_logits(x);
     const auto p = B::greater(x, 0.0);
-    std::printf("%-22s positive rate per hypothesis:", name);
-    for (int k = 0; k < K; ++k)
-        std::printf(" %.2f", B::item(B::mean(B::select(p, 1, k))));
+    std::vector<double> rates;
+    std::printf("%-24s positive rate per hypothesis:", name);
+    for (int k = 0; k < K; ++k) {
+        rates.push_back(B::item(B::mean(B::select(p, 1, k))));
+        std::printf(" %.2f", rates.back());
+    }
     std::printf("   mean variance on the band: %.4f\n", [&] {
         double v = 0;
         for (int r = 0; r < H; ++r)
@@ -64,6 +70,7 @@ void report(const char* name, const logits& x)
                 v += moments.variance(0, r, c);
         return v / (H * 8);
     }());
+    return rates;
 }
 
 }  // namespace
@@ -73,8 +80,12 @@ int main()
     const image y = ambiguous_label();
     std::printf("label: columns 0-7 traversable, 8-15 a coin flip per row, 16-23 not traversable\n\n");
 
-    const vita::strategy::pdt pdt;  // the paper's con/neu/agg perspectives
-    report("PDT (paper)", train([&](const logits& x) { return pdt.value_and_grad(x, y).grad; }));
+    const vita::loss::pdt pdt;  // the paper's con/neu/agg perspectives
+    const auto rates = report("PDT (paper's L_sem)", train([&](const logits& x) {
+        return vita::strategy::independent{}.value_and_grad(pdt, x, y).grad;
+    }));
+    report("WTA + PDT perspectives",
+           train([&](const logits& x) { return vita::strategy::wta{}.value_and_grad(pdt, x, y).grad; }));
 
     const vita::loss::bce bce;
     report("WTA + BCE", train([&](const logits& x) { return vita::strategy::wta{}.value_and_grad(bce, x, y).grad; }));
@@ -82,5 +93,12 @@ int main()
            train([&](const logits& x) { return vita::strategy::amcl{0.1}.value_and_grad(bce, x, y).grad; }));
     report("independent + BCE",
            train([&](const logits& x) { return vita::strategy::independent{}.value_and_grad(bce, x, y).grad; }));
+
+    // The structural guarantee of PDT: the perspectives order the hypotheses from conservative to aggressive.
+    if (!(rates[0] < rates[1] && rates[1] < rates[2])) {
+        std::printf("\nFAILED: PDT did not order the hypotheses con < neu < agg\n");
+        return 1;
+    }
+    std::printf("\nPDT orders the hypotheses con < neu < agg, as Sec. III-D guarantees\n");
     return 0;
 }

@@ -23,6 +23,7 @@
 
 #include <vita/loss/bce.hpp>
 #include <vita/loss/focal.hpp>
+#include <vita/loss/pdt.hpp>
 #include <vita/loss/reduction.hpp>
 #include <vita/loss/smooth_l1.hpp>
 #include <vita/loss/ssi_depth.hpp>
@@ -30,7 +31,6 @@
 
 #include <vita/strategy/amcl.hpp>
 #include <vita/strategy/independent.hpp>
-#include <vita/strategy/pdt.hpp>
 #include <vita/strategy/relaxed_wta.hpp>
 #include <vita/strategy/schedule/constant.hpp>
 #include <vita/strategy/schedule/exponential.hpp>

@@ -1,4 +1,4 @@
-// Analytic gradients of every loss and of PDT against central finite differences (double), and
+// Analytic gradients of every loss, PDT included, against central finite differences (double), and
 // against LibTorch autograd through the same generic code.
 #include <catch2/catch.hpp>
 
@@ -8,7 +8,8 @@
 #include <vita/loss/smooth_l1.hpp>
 #include <vita/loss/ssi_depth.hpp>
 #include <vita/loss/tversky.hpp>
-#include <vita/strategy/pdt.hpp>
+#include <vita/loss/pdt.hpp>
+#include <vita/strategy/independent.hpp>
 #include <vita/strategy/wta.hpp>
 #ifdef VITA_WITH_TORCH
 #include <vita/backend/torch.hpp>
@@ -98,15 +99,22 @@ TEST_CASE("the BCE gradient is exact at a logit of exactly 0", "[loss][gradient]
     REQUIRE(g[1] == Approx(0.25));
 }
 
-TEST_CASE("PDT's analytic gradient matches finite differences", "[strategy][pdt][gradient]")
+TEST_CASE("PDT's analytic gradient matches finite differences", "[loss][pdt][gradient]")
 {
     const auto x = random4(2, 3, 3, 3, -2, 2, 61);
     const auto y = labels(2, 3, 3, 62);
-    const vita::strategy::pdt pdt;
+    const vita::loss::pdt pdt;
+    // per hypothesis: d L_bk / d M_bkhw, so the sum over (b, k) has the gradient of the sum
     const auto r = pdt.value_and_grad(x, y);
-    const auto expect = numeric_gradient(x, [&](const tensor4& z) { return B::item(pdt(z, y)); });
+    const auto expect = numeric_gradient(x, [&](const tensor4& z) { return B::item(B::sum(pdt.per_image(z, y))); });
     vita::test::require_all_close(B::to_host<double>(r.grad), expect, 1e-7, "pdt gradient");
-    REQUIRE(B::item(r.value) == Approx(B::item(pdt(x, y))).epsilon(1e-12));
+    vita::test::require_all_close(B::to_host<double>(r.value), B::to_host<double>(pdt.per_image(x, y)), 1e-12, "pdt value");
+    // L_sem = independent over PDT: the same gradient divided by B
+    const vita::strategy::independent sum_k;
+    const auto l = sum_k.value_and_grad(pdt, x, y);
+    const auto expect_sem = numeric_gradient(x, [&](const tensor4& z) { return B::item(sum_k(pdt, z, y)); });
+    vita::test::require_all_close(B::to_host<double>(l.grad), expect_sem, 1e-7, "L_sem gradient");
+    REQUIRE(B::item(l.value) == Approx(B::item(sum_k(pdt, x, y))).epsilon(1e-12));
 }
 
 TEST_CASE("a strategy's value_and_grad weights each hypothesis' gradient", "[strategy][gradient]")
@@ -118,6 +126,30 @@ TEST_CASE("a strategy's value_and_grad weights each hypothesis' gradient", "[str
     // away from ties the winner is locally constant, so finite differences are valid
     const auto expect = numeric_gradient(x, [&](const tensor4& z) { return B::item(vita::strategy::wta{}(loss.per_image(z, y))); });
     vita::test::require_all_close(B::to_host<double>(r.grad), expect, 1e-7, "wta gradient");
+}
+
+TEST_CASE("per-pixel WTA's value_and_grad trains the winner of every valid pixel", "[strategy][wta][gradient]")
+{
+    const auto x = random4(2, 3, 3, 4, -2, 2, 81);
+    const auto y = labels(2, 3, 4, 82);  // one ignored pixel
+    tensor3 valid(2, 3, 4);
+    valid.setConstant(1.0);
+    valid(1, 2, 3) = 0.0;
+    const vita::loss::focal loss{0.25, 2.0};
+    const vita::strategy::wta_per_pixel s;
+    const auto r = s.value_and_grad(loss, x, y, valid);
+    // the value is per-pixel WTA over the loss's pixel losses, masked by the ignore label and valid
+    tensor3 mask = valid;
+    for (Eigen::Index i = 0; i < mask.size(); ++i)
+        mask.data()[i] *= y.data()[i] == 255 ? 0.0 : 1.0;
+    tensor3 y01 = y;
+    for (Eigen::Index i = 0; i < y01.size(); ++i)
+        y01.data()[i] = y.data()[i] == 255 ? 0.0 : y.data()[i];
+    REQUIRE(B::item(r.value) == Approx(B::item(s(loss.pixelwise(x, B::expand(y01, 1, x)), mask))).epsilon(1e-12));
+    REQUIRE(B::item(s(loss, x, y, valid)) == Approx(B::item(r.value)).epsilon(1e-12));
+    // away from ties the winner is locally constant, so finite differences are valid
+    const auto expect = numeric_gradient(x, [&](const tensor4& z) { return B::item(s(loss, z, y, valid)); });
+    vita::test::require_all_close(B::to_host<double>(r.grad), expect, 1e-7, "wta_per_pixel gradient");
 }
 
 #ifdef VITA_WITH_TORCH
@@ -142,11 +174,14 @@ TEST_CASE("analytic gradients equal LibTorch autograd through the same generic c
     check(vita::loss::ssi_depth{});
     check(vita::loss::smooth_l1{0.5});
 
-    // PDT: autograd of the scalar vs the analytic gradient
+    check(vita::loss::pdt{});
+
+    // L_sem: autograd of the strategy's scalar vs its analytic gradient
     x.grad().zero_();
-    const vita::strategy::pdt pdt;
-    pdt(x, y).backward();
-    REQUIRE(torch::allclose(pdt.value_and_grad(x.detach(), y).grad, x.grad(), 1e-10, 1e-12));
+    const vita::loss::pdt pdt;
+    vita::strategy::independent{}(pdt, x, y).backward();
+    REQUIRE(torch::allclose(vita::strategy::independent{}.value_and_grad(pdt, x.detach(), y).grad, x.grad(), 1e-10,
+                            1e-12));
 }
 
 TEST_CASE("the focal loss' autograd is finite on confidently correct float pixels", "[loss][stability][torch]")

@@ -1,5 +1,5 @@
-// Multi-hypothesis strategies: their limits and identities on every backend, and PDT's ordering of
-// the hypotheses from conservative to aggressive.
+// Multi-hypothesis strategies: their limits and identities on every backend. (PDT, the paper's
+// per-hypothesis loss that they reduce, is tested in tests/loss/test_pdt.cpp.)
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -8,7 +8,6 @@
 #include <vita/loss/bce.hpp>
 #include <vita/strategy/amcl.hpp>
 #include <vita/strategy/independent.hpp>
-#include <vita/strategy/pdt.hpp>
 #include <vita/strategy/relaxed_wta.hpp>
 #include <vita/strategy/schedule/constant.hpp>
 #include <vita/strategy/schedule/exponential.hpp>
@@ -40,6 +39,7 @@ TEMPLATE_LIST_TEST_CASE("WTA, relaxed WTA and aMCL at their limits", "[strategy]
     REQUIRE(B::item(vita::strategy::amcl{1e-4}(l)) == Approx(min_mean).epsilon(1e-4));
     REQUIRE(B::item(vita::strategy::amcl{1e6}(l)) == Approx(mean / 3).epsilon(1e-4));
     REQUIRE(B::item(vita::strategy::amcl{0.5, 1.0}(l)) == Approx(min_mean).epsilon(tol));  // below wta_below
+    REQUIRE(B::item(vita::strategy::amcl{0.0}(l)) == Approx(min_mean).epsilon(tol));       // T = 0 is hard WTA
     // the weights of a soft strategy sum to one per image
     for (double s : host(B::sum(vita::strategy::amcl{0.3}.weights(l), 1)))
         REQUIRE(s == Approx(1.0).epsilon(tol));
@@ -75,6 +75,25 @@ TEMPLATE_LIST_TEST_CASE("per-pixel WTA keeps the best hypothesis at every valid 
     REQUIRE(B::item(vita::strategy::wta_per_pixel{}(l, valid)) == Approx((1.0 + 4.0) / 2));
 }
 
+TEMPLATE_LIST_TEST_CASE("a strategy's breakdown gives per-image values and the weights of every hypothesis",
+                        "[strategy]", vita::test::all_makers)
+{
+    using T = typename TestType::scalar;
+    // distinct losses per row; image 0's winner is hypothesis 2, image 1's hypothesis 0
+    const std::vector<T> lv{T(0.9), T(0.5), T(0.2), T(0.1), T(0.7), T(0.4)};
+    const auto l = TestType::template make<2>(lv, {2, 3});
+    using B = vita::backend_for_t<decltype(l)>;
+    const auto r = vita::strategy::wta{}.breakdown(l);
+    REQUIRE(host(r.weights) == std::vector<double>{0, 0, 1, 1, 0, 0});
+    vita::test::require_all_close(host(r.per_image), {0.2, 0.1}, 1e-6, "wta per image");
+    REQUIRE(B::item(r.value) == Approx(0.15).epsilon(1e-6));
+    const auto s = vita::strategy::relaxed_wta{0.2}.breakdown(l);
+    vita::test::require_all_close(host(s.weights), {0.1, 0.1, 0.8, 0.8, 0.1, 0.1}, 1e-6, "relaxed weights");
+    vita::test::require_all_close(host(s.per_image), {0.8 * 0.2 + 0.1 * 1.4, 0.8 * 0.1 + 0.1 * 1.1}, 1e-6,
+                                  "relaxed per image");
+    REQUIRE(B::item(s.value) == Approx(B::item(vita::strategy::relaxed_wta{0.2}(l))).epsilon(1e-6));
+}
+
 TEST_CASE("temperature schedules", "[strategy][schedule]")
 {
     using namespace vita::strategy::schedule;
@@ -83,6 +102,9 @@ TEST_CASE("temperature schedules", "[strategy][schedule]")
     REQUIRE(exponential{1.0, 0.5, 0.1}(10) == Approx(0.1));
     REQUIRE(linear{1.0, 0.0, 4}(2) == Approx(0.5));
     REQUIRE(linear{1.0, 0.0, 4}(8) == Approx(0.0));
+    REQUIRE(linear{1.0, 0.0, 4, 0.1}(3) == Approx(0.25));
+    REQUIRE(linear{1.0, 0.0, 4, 0.1}(8) == Approx(0.1));  // the floor
+    REQUIRE_THROWS_WITH((linear{1.0, 0.0, 4, -1.0}(1)), Catch::Contains("'floor'"));
     REQUIRE_THROWS_WITH((exponential{1.0, 1.5, 0.1}(1)), Catch::Contains("'rate'"));
     REQUIRE_THROWS_WITH((linear{1.0, 0.0, 0}(1)), Catch::Contains("'steps'"));
 }
@@ -96,41 +118,6 @@ TEMPLATE_LIST_TEST_CASE("strategies reject bad losses and parameters", "[strateg
     const auto ln = TestType::template make<2>(nan, {1, 2});
     REQUIRE_THROWS_WITH(vita::strategy::wta{}(l1), Catch::Contains("'per_hypothesis'") && Catch::Contains("(B, K)"));
     REQUIRE_THROWS_WITH(vita::strategy::amcl{}(ln), Catch::Contains("NaN"));
-    REQUIRE_THROWS_WITH((vita::strategy::amcl{0.0}(l)), Catch::Contains("'temperature'"));
+    REQUIRE_THROWS_WITH((vita::strategy::amcl{-1.0}(l)), Catch::Contains("'temperature'"));
     REQUIRE_THROWS_WITH((vita::strategy::relaxed_wta{1.5}(l)), Catch::Contains("'epsilon'"));
-    const auto x = TestType::template make<4>(std::vector<T>(2 * 4, T(0)), {1, 2, 2, 2});
-    const auto y = TestType::template make<3>(std::vector<T>(4, T(1)), {1, 2, 2});
-    REQUIRE_THROWS_WITH(vita::strategy::pdt{}(x, y), Catch::Contains("3 perspectives"));
-}
-
-TEMPLATE_LIST_TEST_CASE("PDT orders the hypotheses' positive rates: conservative < neutral < aggressive",
-                        "[strategy][pdt]", vita::test::all_makers)
-{
-    using T = typename TestType::scalar;
-    // One ambiguous label: in a band of columns the annotation is a coin flip from row to row. Each
-    // hypothesis is a per-column logit (shared by the rows, so it cannot memorise the flips), the
-    // three start equal and are trained by plain gradient descent on the PDT loss.
-    const int h = 8, w = 16;
-    std::vector<T> yv(h * w);
-    const auto coin = vita::test::bernoulli<T>(h * w, 0.5, 101);
-    for (int r = 0; r < h; ++r)
-        for (int c = 0; c < w; ++c)
-            yv[r * w + c] = c < 5 ? T(1) : c >= 11 ? T(0) : coin[r * w + c];
-    const auto y = TestType::template make<3>(yv, {1, h, w});
-    auto x = TestType::template make<4>(std::vector<T>(3 * h * w, T(0)), {1, 3, h, w});
-    using B = vita::backend_for_t<decltype(x)>;
-    const vita::strategy::pdt pdt;
-    for (int step = 0; step < 300; ++step)
-    {
-        const auto g = pdt.value_and_grad(x, y).grad;
-        x = B::sub(x, B::mul(B::expand(B::sum(g, 2), 2, g), 20.0));  // the gradient of a per-column parameter
-    }
-    const auto p = host(B::greater(x, 0.0));
-    double rate[3] = {0, 0, 0};
-    for (int k = 0; k < 3; ++k)
-        for (int i = 0; i < h * w; ++i)
-            rate[k] += p[k * h * w + i] / (h * w);
-    INFO("positive rates con/neu/agg: " << rate[0] << " " << rate[1] << " " << rate[2]);
-    REQUIRE(rate[0] < rate[1]);
-    REQUIRE(rate[1] < rate[2]);
 }

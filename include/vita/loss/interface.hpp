@@ -7,12 +7,17 @@
 /// ignore label):
 /// - `per_image_impl(x, target, const M* valid)` → per-image losses, the input's shape without (H, W);
 /// - `value_and_grad_impl(x, target, const M* valid)` → `value_and_grad_result{per-image, d/dx}`.
+/// A formula whose terms other losses reuse (focal and Tversky in `pdt`) also offers them on
+/// inputs prepared once (<vita/loss/target.hpp>): `per_image_prepared(x, in)` and
+/// `value_and_grad_prepared(x, in)`, after `check()` of its parameters.
 /// `loss_interface<Formula>` derives from it and adds the overloads users call:
 /// `per_image(x, target[, valid])`, `value_and_grad(x, target[, valid])` and
 /// `operator()(x, target, reduction = mean)`. Deriving (rather than a CRTP base) keeps the loss an
 /// aggregate whose parameters initialise by brace elision: `vita::loss::tversky{3.0, 0.3}`.
 
 #include <vita/loss/reduction.hpp>
+#include <vita/loss/target.hpp>
+#include <vita/loss/value_and_grad.hpp>
 
 namespace vita::loss {
 

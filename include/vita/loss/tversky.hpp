@@ -8,6 +8,8 @@
 #include <vita/core/check.hpp>
 #include <vita/loss/interface.hpp>
 #include <vita/loss/reduction.hpp>
+#include <vita/loss/target.hpp>
+#include <vita/loss/value_and_grad.hpp>
 
 namespace vita::loss {
 
@@ -48,15 +50,36 @@ struct tversky_formula
     auto per_image_impl(const L& logits, const Y& target, const M* valid) const
     {
         check();
-        return compute(logits, detail::prepare_binary(logits, target, valid)).value;
+        return per_image_prepared(logits, detail::prepare_binary(logits, target, valid));
     }
 
     template <class L, class Y, class M>
     auto value_and_grad_impl(const L& logits, const Y& target, const M* valid) const
     {
-        using B = backend_for_t<L>;
         check();
-        const auto in = detail::prepare_binary(logits, target, valid);
+        return value_and_grad_prepared(logits, detail::prepare_binary(logits, target, valid));
+    }
+
+    /// Throws `vita::argument_error` naming a parameter out of range.
+    void check() const
+    {
+        check_at_least(alpha_fp, 0.0, "alpha_fp");
+        check_at_least(alpha_fn, 0.0, "alpha_fn");
+        check_greater(eps, 0.0, "eps");
+    }
+
+    /// The per-image loss on inputs prepared once (<vita/loss/target.hpp>).
+    template <class L, class In>
+    auto per_image_prepared(const L& logits, const In& in) const
+    {
+        return compute(logits, in).value;
+    }
+
+    /// `per_image_prepared` and its gradient with respect to the logits.
+    template <class L, class In>
+    auto value_and_grad_prepared(const L& logits, const In& in) const
+    {
+        using B = backend_for_t<L>;
         auto r = compute(logits, in);
         const auto n = B::expand_trailing(r.numerator, logits);
         const auto d = B::expand_trailing(r.denominator, logits);
@@ -76,13 +99,6 @@ private:
         Value value;
         Counts numerator, denominator;
     };
-
-    void check() const
-    {
-        check_at_least(alpha_fp, 0.0, "alpha_fp");
-        check_at_least(alpha_fn, 0.0, "alpha_fn");
-        check_greater(eps, 0.0, "eps");
-    }
 
     template <class L, class In>
     auto compute(const L& logits, const In& in) const

@@ -47,9 +47,9 @@ inline void check_geometric(const shape_t& geometric, const shape_t& semantic, i
     shape_t expected = semantic;
     expected[hypothesis_axis] = 2;
     if (geometric != expected)
-        throw shape_error("argument 'geometric_logits' has shape " + to_string(geometric) + " but expected " +
-                          to_string(expected) + (hypothesis_axis == 0 ? " = (2, H, W)" : " = (B, 2, H, W)") +
-                          " for 'semantic_logits' of shape " + to_string(semantic));
+        vita::detail::throw_shape("geometric_logits", geometric,
+                                  to_string(expected) + (hypothesis_axis == 0 ? " = (2, H, W)" : " = (B, 2, H, W)") +
+                                      " for 'semantic_logits' of shape " + to_string(semantic));
 }
 
 }  // namespace detail
@@ -98,12 +98,12 @@ struct postprocess
     auto operator()(const Semantic& semantic_logits, const Geometric& geometric_logits) const
     {
         using B = backend_for_t<Semantic>;
-        const int axis = uncertainty::detail::check_hypotheses<B>(semantic_logits, "semantic_logits");
+        const int axis = uncertainty::hypothesis_axis(B::shape(semantic_logits), "semantic_logits");
+        check_finite(semantic_logits, "semantic_logits");
         detail::check_geometric(backend_for_t<Geometric>::shape(geometric_logits), B::shape(semantic_logits), axis);
-        check_arg(backend_for_t<Geometric>::all_finite(geometric_logits), "geometric_logits",
-                  "has NaN or Inf values; expected finite values");
+        check_finite(geometric_logits, "geometric_logits");
 
-        auto m = uncertainty::detail::moments_along<B>(B::sigmoid(semantic_logits), axis);
+        auto m = uncertainty::moments_along(B::sigmoid(semantic_logits), axis);
         auto u = measure(m.mean, m.variance);
         auto c = confidence(normalize(u));
         const auto risk = B::sigmoid(geometric_logits);
@@ -131,7 +131,7 @@ struct postprocess
                                              postprocess_result<std::vector<T>> reuse = {}) const
     {
         static_assert(std::is_floating_point_v<T>, "vita: fused post-processing needs float or double logits");
-        const int axis = uncertainty::detail::hypothesis_axis(semantic_shape, "semantic_logits");
+        const int axis = uncertainty::hypothesis_axis(semantic_shape, "semantic_logits");
         check_arg(semantic_logits != nullptr, "semantic_logits", "is a null pointer");
         check_arg(geometric_logits != nullptr, "geometric_logits", "is a null pointer");
         const std::int64_t images = axis == 0 ? 1 : semantic_shape[0];

@@ -15,12 +15,12 @@ namespace vita::strategy {
 /// \f[ w_{bk} = \mathrm{sg}\Big[\frac{e^{-L_{bk}/T}}{\sum_j e^{-L_{bj}/T}}\Big],\qquad
 ///     \mathcal L = \frac1B\sum_b\sum_k w_{bk}\,L_{bk}. \f]
 /// T → 0 gives `wta`, T → ∞ the mean over hypotheses. The softmin is evaluated after subtracting
-/// the per-image minimum, so no exponent overflows at small T. Below `wta_below` the weights
-/// switch to the hard WTA one-hot (the end of an annealing schedule).
+/// the per-image minimum, so no exponent overflows at small T. At T = 0, and below `wta_below`,
+/// the weights are the hard WTA one-hot (the end of an annealing schedule).
 /// Paper: the soft-WTA baseline that PDT is compared with (Related Works; Fig. fig:pdt b).
 ///
 /// Parameters (read at every call; anneal `temperature` with a `schedule::` policy):
-/// `temperature` = 1 (> 0); `wta_below` = 0 (never switch).
+/// `temperature` = 1 (≥ 0; 0 is hard WTA); `wta_below` = 0 (switch only at T = 0).
 ///
 /// Shapes: (B, K) → a 0-d value.
 ///
@@ -35,16 +35,16 @@ namespace vita::strategy {
 /// @endcode
 struct amcl_weights
 {
-    double temperature = 1.0;  ///< T > 0
+    double temperature = 1.0;  ///< T ≥ 0 (0: hard WTA)
     double wta_below = 0.0;    ///< use hard WTA weights when T < wta_below
 
     template <class X>
     auto weights(const X& per_hypothesis) const
     {
         using B = backend_for_t<X>;
-        check_greater(temperature, 0.0, "temperature");
+        check_at_least(temperature, 0.0, "temperature");
         check_at_least(wta_below, 0.0, "wta_below");
-        if (temperature < wta_below)
+        if (temperature == 0.0 || temperature < wta_below)
             return B::eval(B::one_hot_argmin(per_hypothesis, 1));
         const auto lowest = B::expand(B::min(per_hypothesis, 1), 1, per_hypothesis);
         const auto e = B::exp(B::div(B::sub(lowest, per_hypothesis), temperature));

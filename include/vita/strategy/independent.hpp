@@ -8,8 +8,8 @@
 namespace vita::strategy {
 
 /// Independent training of K hypotheses: \f$w_{bk} = 1\f$, so \f$\mathcal L = \frac1B\sum_b\sum_k L_{bk}\f$.
-/// Paper: \f$\mathcal L_{sem} = \mathcal L_{con} + \mathcal L_{neu} + \mathcal L_{agg}\f$ (Sec. III-D) has
-/// this form once each hypothesis has its own loss (see `pdt`).
+/// Paper: \f$\mathcal L_{sem} = \mathcal L_{con} + \mathcal L_{neu} + \mathcal L_{agg}\f$ (Eq. L_sem, Sec. III-D)
+/// is this strategy over the per-hypothesis loss `loss::pdt`: `independent{}(loss::pdt{}, logits, target)`.
 ///
 /// Shapes: `per_hypothesis` (B, K) → a 0-d value.
 ///

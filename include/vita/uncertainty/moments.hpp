@@ -21,43 +21,32 @@ struct hypothesis_moments
     X variance;
 };
 
-namespace detail {
-
-/// Checks that `shape` is (K, H, W) or (B, K, H, W) with K >= 2; returns the hypothesis axis (0 or 1).
+/// The hypothesis axis of K maps: 0 for (K, H, W), 1 for (B, K, H, W). Throws `vita::shape_error`
+/// naming `name` for another rank, an empty extent or K < 2 (a variance needs two hypotheses).
+///
+/// @code
+/// const int axis = vita::uncertainty::hypothesis_axis(B::shape(logits), "logits");
+/// @endcode
 inline int hypothesis_axis(const shape_t& s, const char* name)
 {
-    if (s.size() == 3)
-        check_rank(s, name, {"K", "H", "W"});
-    else if (s.size() == 4)
-        check_rank(s, name, {"B", "K", "H", "W"});
+    const int layout = check_rank_one_of(s, name, {{"K", "H", "W"}, {"B", "K", "H", "W"}});
+    if (layout == 0)
+        check_extent_at_least(s, name, {"K", "H", "W"}, 0, 2, "a variance needs K >= 2 hypotheses");
     else
-        throw shape_error("argument '" + std::string(name) + "' has shape " + to_string(s) +
-                          " but expected (K, H, W) or (B, K, H, W)");
-    const int axis = static_cast<int>(s.size()) - 3;
-    if (s[axis] < 2)
-        throw shape_error("argument '" + std::string(name) + "' has shape " + to_string(s) + " with K = " +
-                          std::to_string(s[axis]) + " hypotheses but a variance needs K >= 2");
-    return axis;
+        check_extent_at_least(s, name, {"B", "K", "H", "W"}, 1, 2, "a variance needs K >= 2 hypotheses");
+    return layout;
 }
 
-/// `hypothesis_axis` of `x`, which must also hold finite values.
-template <class B, class X>
-int check_hypotheses(const X& x, const char* name)
-{
-    const int axis = hypothesis_axis(B::shape(x), name);
-    check_arg(B::all_finite(x), name, "has NaN or Inf values; expected finite values");
-    return axis;
-}
-
-template <class B, class P>
+/// The two moments of probabilities `p` along `axis`, without checks (for a caller that checked
+/// its input, such as <vita/pipeline/postprocess.hpp>): the formula of `moments_of_probabilities`.
+template <class P>
 auto moments_along(const P& p, int axis)
 {
+    using B = backend_for_t<P>;
     auto mean = B::mean(p, axis);
     auto variance = B::mean(B::square(B::sub(p, B::expand(mean, axis, p))), axis);
     return hypothesis_moments<decltype(mean)>{std::move(mean), std::move(variance)};
 }
-
-}  // namespace detail
 
 /// Mean and population variance over K hypothesis probabilities.
 ///
@@ -78,11 +67,12 @@ template <class Probabilities>
 auto moments_of_probabilities(const Probabilities& probabilities)
 {
     using B = backend_for_t<Probabilities>;
-    const int axis = detail::check_hypotheses<B>(probabilities, "probabilities");
+    const int axis = hypothesis_axis(B::shape(probabilities), "probabilities");
+    check_finite(probabilities, "probabilities");
     const double lo = B::item(B::min(probabilities)), hi = B::item(B::max(probabilities));
     check_arg(lo >= 0 && hi <= 1, "probabilities",
               "has values in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]; expected values in [0, 1]");
-    return detail::moments_along<B>(probabilities, axis);
+    return moments_along(probabilities, axis);
 }
 
 /// Mean and population variance of \f$\sigma(\mathbf{M}_k)\f$ over K hypothesis logit maps.
@@ -102,8 +92,9 @@ template <class Logits>
 auto moments_of_logits(const Logits& logits)
 {
     using B = backend_for_t<Logits>;
-    const int axis = detail::check_hypotheses<B>(logits, "logits");
-    return detail::moments_along<B>(B::sigmoid(logits), axis);
+    const int axis = hypothesis_axis(B::shape(logits), "logits");
+    check_finite(logits, "logits");
+    return moments_along(B::sigmoid(logits), axis);
 }
 
 }  // namespace vita::uncertainty

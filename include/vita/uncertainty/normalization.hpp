@@ -67,7 +67,7 @@ struct per_image_max
         if constexpr (rank == -1 || rank == 3)
             if (s.size() == 3)
                 return apply(u, B::expand_trailing(B::max(B::max(u, 2), 1), u));  // (B) → (B, H, W)
-        throw shape_error("argument 'u' has shape " + to_string(s) + " but expected (H, W) or (B, H, W)");
+        vita::detail::throw_shape("u", s, "(H, W) or (B, H, W)");
     }
 };
 
