@@ -8,7 +8,21 @@
 #              VITA_JOBS (default: nproc) the build parallelism.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-bash "$root/scripts/setup-debian.sh"
+phases=()
+started=$SECONDS
+phase() {  # phase NAME COMMAND...: runs the command and records how long it took
+  local name=$1 t0=$SECONDS
+  shift
+  "$@"
+  phases+=("$(printf '%-28s %5d s' "$name" $((SECONDS - t0)))")
+}
+report() {
+  echo "=== vita tests: time per phase"
+  printf '  %s\n' "${phases[@]}"
+  printf '  %-28s %5d s\n' total $((SECONDS - started))
+}
+trap report EXIT
+phase "set-up (apt)" bash "$root/scripts/setup-debian.sh"
 jobs=${VITA_JOBS:-$(nproc)}
 configs=${VITA_TEST_CONFIGS:-release sanitize}
 launcher=()
@@ -26,7 +40,7 @@ for config in $configs; do
     *) echo "unknown configuration '$config' (release, sanitize)" >&2; exit 2 ;;
   esac
   echo "=== vita tests: $config"
-  cmake -S "$root" -B "$root/build/$config" -G Ninja "${launcher[@]}" "${args[@]}"
-  cmake --build "$root/build/$config" -j "$jobs"
-  (cd "$root/build/$config" && ctest --output-on-failure -j "$jobs")
+  phase "$config: configure" cmake -S "$root" -B "$root/build/$config" -G Ninja "${launcher[@]}" "${args[@]}"
+  phase "$config: build" cmake --build "$root/build/$config" -j "$jobs"
+  phase "$config: ctest" ctest --test-dir "$root/build/$config" --output-on-failure -j "$jobs"
 done
