@@ -285,6 +285,16 @@ struct HieraBlockSpec
     bool q_pool;
 };
 
+/// The side multiple that a trunk with options `o` needs of its input (`HieraImpl::input_multiple`):
+/// 4 · lcm(window_spec[0], q_stride^q_pool), 32 for every official size.
+inline std::int64_t hiera_input_multiple(const HieraOptions& o)
+{
+    std::int64_t pool = 1;
+    for (std::int64_t k = 0; k < o.q_pool(); ++k)
+        pool *= (*o.q_stride())[0];
+    return 4 * std::lcm(o.window_spec()[0], pool);
+}
+
 /// The per-block schedule of a Hiera trunk. The window size lags one block behind each stage
 /// change (the first block of a stage still uses the previous stage's window), global blocks
 /// are absolute indices, and channels/heads change at the first block of stages 2, 3, ...
@@ -435,13 +445,7 @@ public:
     }
 
     /// H and W of the input must be multiples of this: 4 · lcm(window_spec[0], q_stride^q_pool).
-    std::int64_t input_multiple() const
-    {
-        std::int64_t pool = 1;
-        for (std::int64_t k = 0; k < options.q_pool(); ++k)
-            pool *= (*options.q_stride())[0];
-        return 4 * std::lcm(options.window_spec()[0], pool);
-    }
+    std::int64_t input_multiple() const { return hiera_input_multiple(options); }
 
     HieraOptions options;
     PatchEmbed patch_embed;

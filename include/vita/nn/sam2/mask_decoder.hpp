@@ -22,6 +22,57 @@
 
 namespace vita::nn::sam2 {
 
+/// SAM2's `output_upscaling` for a decoder width D: [ConvTranspose2d(D→D/4, 2, s2), LayerNorm2d(D/4),
+/// GELU, ConvTranspose2d(D/4→D/8, 2, s2), GELU] (checkpoint indices 0, 1, 3).
+inline torch::nn::Sequential make_output_upscaling(std::int64_t d)
+{
+    using torch::nn::ConvTranspose2d;
+    using torch::nn::ConvTranspose2dOptions;
+    return torch::nn::Sequential(ConvTranspose2d(ConvTranspose2dOptions(d, d / 4, 2).stride(2)), LayerNorm2d(d / 4),
+                                 torch::nn::GELU(), ConvTranspose2d(ConvTranspose2dOptions(d / 4, d / 8, 2).stride(2)),
+                                 torch::nn::GELU());
+}
+
+namespace detail {
+
+/// A skip map must be (B or 1, c, h, w): with repeat_image one image serves B prompt sets.
+inline void check_skip(const torch::Tensor& f, const char* name, std::int64_t b, std::int64_t c, std::int64_t h,
+                       std::int64_t w)
+{
+    check_tensor(f, name, {"B", "C", "H", "W"});
+    if ((f.size(0) != b && f.size(0) != 1) || f.size(1) != c || f.size(2) != h || f.size(3) != w)
+        throw shape_error("argument '" + std::string(name) + "' has shape " + vita::to_string(shape_of(f)) +
+                          " but expected " + vita::to_string(shape_t{b, c, h, w}) + " (batch " + std::to_string(b) +
+                          " or 1)");
+}
+
+}  // namespace detail
+
+/// The upscaled features U of SAM2's mask decoder (official `predict_masks`, step 5) from the
+/// transformer's image tokens `src` (B, D, h, w): with `use_high_res_features`,
+/// \f[ U = \mathrm{GELU}(\mathrm{dc}_2(\mathrm{GELU}(\mathrm{LN}(\mathrm{dc}_1(src) + f_{s1}))) + f_{s0}) \f]
+/// with `high_res_features` = {f_s0 (B or 1, D/8, 4h, 4w), f_s1 (B or 1, D/4, 2h, 2w)} already
+/// projected by conv_s0/conv_s1; without, `output_upscaling(src)`. Returns (B, D/8, 4h, 4w).
+inline torch::Tensor upscale(const torch::nn::Sequential& output_upscaling, const torch::Tensor& src,
+                             const std::vector<torch::Tensor>& high_res_features, bool use_high_res_features = true)
+{
+    check_tensor(src, "src", {"B", "D", "h", "w"});
+    if (!use_high_res_features)
+        return output_upscaling.ptr()->forward(src);
+    const auto b = src.size(0), d = src.size(1), h = src.size(2), w = src.size(3);
+    if (high_res_features.size() != 2)
+        throw shape_error("argument 'high_res_features' holds " + std::to_string(high_res_features.size()) +
+                          " maps but expected 2: {feat_s0 (B, D/8, 4h, 4w), feat_s1 (B, D/4, 2h, 2w)}");
+    const auto& feat_s0 = high_res_features[0];
+    const auto& feat_s1 = high_res_features[1];
+    detail::check_skip(feat_s0, "high_res_features[0]", b, d / 8, 4 * h, 4 * w);
+    detail::check_skip(feat_s1, "high_res_features[1]", b, d / 4, 2 * h, 2 * w);
+    const auto& up = *output_upscaling;
+    const auto u = torch::gelu(
+        up[1]->as<LayerNorm2d>()->forward(up[0]->as<torch::nn::ConvTranspose2d>()->forward(src) + feat_s1));
+    return torch::gelu(up[3]->as<torch::nn::ConvTranspose2d>()->forward(u) + feat_s0);
+}
+
 /// Options of `MaskDecoder`. The defaults are those SAM2 builds (`SAM2Base._build_sam_heads` with
 /// the official yaml and `build_sam2(apply_postprocessing=True)`), not the class defaults, which
 /// switch the high-res features, the IoU sigmoid, the object score and the dynamic fallback off.
@@ -79,7 +130,7 @@ public:
     MaskDecoderImpl(const MaskDecoderOptions& o, TwoWayTransformer transformer_)
         : options(o),
           transformer(register_module("transformer", std::move(transformer_))),
-          output_upscaling(register_module("output_upscaling", make_upscaling(o.transformer_dim()))),
+          output_upscaling(register_module("output_upscaling", make_output_upscaling(o.transformer_dim()))),
           output_hypernetworks_mlps(register_module("output_hypernetworks_mlps", make_hypernetworks(o))),
           iou_prediction_head(register_module(
               "iou_prediction_head",
@@ -211,22 +262,7 @@ private:
         const auto mask_tokens_out = hs.slice(1, s + 1, s + 1 + num_mask_tokens());
 
         src = keys.transpose(1, 2).reshape({b, d, h, w});
-        torch::Tensor upscaled;
-        if (!options.use_high_res_features()) {
-            upscaled = output_upscaling->forward(src);
-        } else {
-            if (high_res_features.size() != 2)
-                throw shape_error("argument 'high_res_features' holds " + std::to_string(high_res_features.size()) +
-                                  " maps but expected 2: {feat_s0 (B, D/8, 4h, 4w), feat_s1 (B, D/4, 2h, 2w)}");
-            const auto& feat_s0 = high_res_features[0];
-            const auto& feat_s1 = high_res_features[1];
-            check_skip(feat_s0, "high_res_features[0]", b, d / 8, 4 * h, 4 * w);
-            check_skip(feat_s1, "high_res_features[1]", b, d / 4, 2 * h, 2 * w);
-            const auto& up = *output_upscaling;
-            upscaled = torch::gelu(up[1]->as<LayerNorm2d>()->forward(
-                up[0]->as<torch::nn::ConvTranspose2d>()->forward(src) + feat_s1));
-            upscaled = torch::gelu(up[3]->as<torch::nn::ConvTranspose2d>()->forward(upscaled) + feat_s0);
-        }
+        const auto upscaled = upscale(output_upscaling, src, high_res_features, options.use_high_res_features());
 
         std::vector<torch::Tensor> hyper_in_list;
         for (std::int64_t i = 0; i < num_mask_tokens(); ++i)
@@ -256,27 +292,6 @@ private:
         const auto stable = stability_scores(single_masks) >= options.dynamic_multimask_stability_thresh();  // (B, 1)
         return {torch::where(stable.unsqueeze(-1).unsqueeze(-1).expand_as(single_masks), single_masks, best_masks),
                 torch::where(stable.expand_as(single_iou), single_iou, best_iou)};
-    }
-
-    /// A skip map must be (B or 1, c, h, w): with repeat_image one image serves B prompt sets.
-    static void check_skip(const torch::Tensor& f, const char* name, std::int64_t b, std::int64_t c, std::int64_t h,
-                           std::int64_t w)
-    {
-        check_tensor(f, name, {"B", "C", "H", "W"});
-        if ((f.size(0) != b && f.size(0) != 1) || f.size(1) != c || f.size(2) != h || f.size(3) != w)
-            throw shape_error("argument '" + std::string(name) + "' has shape " + vita::to_string(shape_of(f)) +
-                              " but expected " + vita::to_string(shape_t{b, c, h, w}) + " (batch " +
-                              std::to_string(b) + " or 1)");
-    }
-
-    static torch::nn::Sequential make_upscaling(std::int64_t d)
-    {
-        using torch::nn::ConvTranspose2d;
-        using torch::nn::ConvTranspose2dOptions;
-        return torch::nn::Sequential(ConvTranspose2d(ConvTranspose2dOptions(d, d / 4, 2).stride(2)),
-                                     LayerNorm2d(d / 4), torch::nn::GELU(),
-                                     ConvTranspose2d(ConvTranspose2dOptions(d / 4, d / 8, 2).stride(2)),
-                                     torch::nn::GELU());
     }
 
     static torch::nn::ModuleList make_hypernetworks(const MaskDecoderOptions& o)

@@ -52,13 +52,16 @@ public:
                   "must divide embedding_dim / downsample_rate = " + std::to_string(internal_dim(options)));
     }
 
-    torch::Tensor forward(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v)
+    /// `allowed` (optional, boolean (Nq, Nk)): which keys each query may attend to (see
+    /// `detail::attention`); undefined = all, the official computation.
+    torch::Tensor forward(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v,
+                          const torch::Tensor& allowed = {})
     {
         const auto heads = options.num_heads();
         const auto split = [heads](const torch::Tensor& x) {
             return x.view({x.size(0), x.size(1), heads, -1}).transpose(1, 2);  // (B, heads, N, hd)
         };
-        const auto out = detail::attention(split(q_proj(q)), split(k_proj(k)), split(v_proj(v)));
+        const auto out = detail::attention(split(q_proj(q)), split(k_proj(k)), split(v_proj(v)), allowed);
         return out_proj(out.transpose(1, 2).reshape({q.size(0), q.size(1), -1}));
     }
 
@@ -107,6 +110,8 @@ struct TwoWayOutput
 /// 4. k ← LN₄(k + CA_{i→t}(k+K, q+P, q)).
 ///
 /// Shapes: queries (B, T, D), keys (B, N, D), query_pe like queries, key_pe like keys.
+/// `token_mask` (optional, boolean (T, T)) restricts the token self-attention of step 1 (row =
+/// query token, column = key token, true = may attend); undefined = the official block.
 ///
 /// @code
 /// vita::nn::sam2::TwoWayAttentionBlock blk(vita::nn::sam2::TwoWayAttentionBlockOptions(256, 8));
@@ -133,13 +138,13 @@ public:
     }
 
     TwoWayOutput forward(torch::Tensor queries, torch::Tensor keys, const torch::Tensor& query_pe,
-                         const torch::Tensor& key_pe)
+                         const torch::Tensor& key_pe, const torch::Tensor& token_mask = {})
     {
         if (options.skip_first_layer_pe()) {
-            queries = self_attn(queries, queries, queries);
+            queries = self_attn(queries, queries, queries, token_mask);
         } else {
             const auto q = queries + query_pe;
-            queries = queries + self_attn(q, q, queries);
+            queries = queries + self_attn(q, q, queries, token_mask);
         }
         queries = norm1(queries);
         auto q = queries + query_pe;
@@ -178,7 +183,9 @@ struct TwoWayTransformerOptions
 /// q ← LN(q + CA_{t→i}(q+P, k+K, k)).
 ///
 /// Shapes: image_embedding (B, D, h, w), image_pe (B, D, h, w), point_embedding (B, T, D) →
-/// queries (B, T, D), keys (B, h·w, D) (image tokens row-major, y outer).
+/// queries (B, T, D), keys (B, h·w, D) (image tokens row-major, y outer). `token_mask` (optional,
+/// boolean (T, T)) is passed to every block's token self-attention (ViTA's "without CMT"
+/// ablation, <vita/nn/vita/vita_model.hpp>); undefined (the default) is the official transformer.
 ///
 /// @code
 /// vita::nn::sam2::TwoWayTransformer tr(vita::nn::sam2::TwoWayTransformerOptions{});
@@ -199,18 +206,21 @@ public:
     }
 
     TwoWayOutput forward(const torch::Tensor& image_embedding, const torch::Tensor& image_pe,
-                         const torch::Tensor& point_embedding)
+                         const torch::Tensor& point_embedding, const torch::Tensor& token_mask = {})
     {
         check_tensor(image_embedding, "image_embedding", {"B", "D", "h", "w"});
         check_extent(image_embedding, "image_embedding", 1, "channel", options.embedding_dim());
         check_same_shape(shape_of(image_pe), "image_pe", shape_of(image_embedding), "image_embedding");
         check_tensor(point_embedding, "point_embedding", {"B", "T", "D"});
         check_extent(point_embedding, "point_embedding", 2, "last", options.embedding_dim());
+        if (token_mask.defined())
+            check_same_shape(shape_of(token_mask), "token_mask", shape_t{point_embedding.size(1), point_embedding.size(1)},
+                             "(T, T) for T tokens");
         auto keys = image_embedding.flatten(2).permute({0, 2, 1});
         const auto key_pe = image_pe.flatten(2).permute({0, 2, 1});
         auto queries = point_embedding;
         for (const auto& layer : *layers) {
-            auto out = layer->as<TwoWayAttentionBlock>()->forward(queries, keys, point_embedding, key_pe);
+            auto out = layer->as<TwoWayAttentionBlock>()->forward(queries, keys, point_embedding, key_pe, token_mask);
             queries = std::move(out.queries);
             keys = std::move(out.keys);
         }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -47,11 +48,18 @@ inline void check_extent(const torch::Tensor& x, const char* name, std::int64_t 
 namespace detail {
 
 /// softmax(q kᵀ / sqrt(d)) v over (N, L, d) batches: the math of `F.scaled_dot_product_attention`
-/// without mask or dropout, as two batched matmuls.
-inline torch::Tensor attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v)
+/// without dropout, as two batched matmuls. `allowed` (optional, boolean (Lq, Lk), broadcast over
+/// the batch dimensions) keeps the scores where it is true and sets the others to −∞ before the
+/// softmax (a boolean `attn_mask` of SDPA); every query row must allow at least one key. Without
+/// it (the default) the computation is exactly the unmasked one.
+inline torch::Tensor attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v,
+                               const torch::Tensor& allowed = {})
 {
     const double scale = 1.0 / std::sqrt(static_cast<double>(q.size(-1)));
-    return torch::matmul(torch::softmax(torch::matmul(q * scale, k.transpose(-2, -1)), -1), v);
+    auto scores = torch::matmul(q * scale, k.transpose(-2, -1));
+    if (allowed.defined())
+        scores = scores.masked_fill(allowed.logical_not(), -std::numeric_limits<double>::infinity());
+    return torch::matmul(torch::softmax(scores, -1), v);
 }
 
 }  // namespace detail
