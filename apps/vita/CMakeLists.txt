@@ -42,7 +42,7 @@ if(VITA_BUILD_TESTS)
   set(_cli $<TARGET_FILE:vita_cli>)
   set(_work ${CMAKE_CURRENT_BINARY_DIR}/cli-test)
   add_test(NAME "cli: every subcommand has --help"
-    COMMAND bash -c "set -e; ${_cli} --help; for c in pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2> $<$<BOOL:${VITA_HAS_TORCH}>:model>; do ${_cli} $c --help > /dev/null; done")
+    COMMAND bash -c "set -e; ${_cli} --help; for c in pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2> $<$<BOOL:${VITA_HAS_TORCH}>:model> $<$<BOOL:${VITA_HAS_TORCH}>:infer>; do ${_cli} $c --help > /dev/null; done")
   add_test(NAME "cli: synth renders and evaluates a small dataset"
     COMMAND bash -c "set -e; rm -rf ${_work}; ${_cli} synth --out ${_work}/synth --scenes 6 --size 64 --seed 1 --evaluate; test -s ${_work}/synth/manifest.json; test -s ${_work}/synth/evaluation.json; test -s ${_work}/synth/contact_sheet.png")
   add_test(NAME "cli: pseudo-labels labels the synthetic training split, resumably"
