@@ -450,3 +450,28 @@ TEST_CASE("a ViTA model file round-trips with its configuration; another variant
         CHECK(std::system(cmd.c_str()) == 0);
     }
 }
+
+TEST_CASE("GeNIE's learned dense embedding replaces the no-mask embedding and the PE by maps at the input's grid",
+          "[nn][vita]")
+{
+    torch::manual_seed(19);
+    vn::VitaModel model(micro().dense_embedding(vn::dense_embedding::learned));
+    CHECK_FALSE(model->no_mask_embed);
+    REQUIRE(model->dense_embed.sizes() == torch::IntArrayRef{1, micro_d, 4, 4});
+    REQUIRE(model->dense_pe.sizes() == torch::IntArrayRef{1, micro_d, 4, 4});
+    for (const auto& r : vn::parameter_counts(*model))
+        if (r.component == "dense")
+            CHECK(r.count == 2 * micro_d * 4 * 4);
+    model->train();
+    auto out = model->forward(torch::randn({1, 3, 64, 64}));
+    (out.semantic_logits.sum() + out.geometric_logits.sum()).backward();
+    CHECK(model->dense_embed.grad().abs().sum().item<double>() > 0);
+    CHECK(model->dense_pe.grad().abs().sum().item<double>() > 0);
+    // Changing the maps changes the output (they are used, not only registered).
+    torch::NoGradGuard no_grad;
+    model->eval();
+    const auto x = torch::randn({1, 3, 64, 64});
+    const auto before = model->forward(x).semantic_logits;
+    model->dense_pe.add_(1.0);
+    CHECK_FALSE(torch::allclose(before, model->forward(x).semantic_logits));
+}
