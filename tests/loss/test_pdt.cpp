@@ -81,9 +81,7 @@ TEMPLATE_LIST_TEST_CASE("PDT equals focal + Tversky perspective by perspective a
 
     // SAM2's mask loss as one perspective: 20 · focal(0.25, 2) + Dice with +1 smoothing
     const auto x1 = TestType::template make<4>(std::vector<T>(xv.begin(), xv.begin() + d.b * d.pixels()), {d.b, 1, d.h, d.w});
-    vita::loss::pdt sam2_mask;
-    sam2_mask.perspectives = {{0.25, 2.0, 0.5, 0.5, /*focal_weight=*/20.0, /*tversky_weight=*/1.0}};
-    sam2_mask.tversky_eps = 0.5;
+    const auto sam2_mask = vita::loss::pdt::sam2_mask();
     const std::vector<double> x1d(xd.begin(), xd.begin() + d.b * d.pixels());
     std::vector<double> expect(d.b);
     const ref::dims one{d.b, 1, d.h, d.w};

@@ -18,7 +18,7 @@
 #include <vita/nn/vita/parameters.hpp>
 #include <vita/nn/vita/vita_model.hpp>
 #include <vita/pipeline/postprocess.hpp>
-#include <vita/strategy/pdt.hpp>
+#include <vita/loss/pdt.hpp>
 
 #include "test_checkpoint_support.hpp"
 
@@ -266,11 +266,6 @@ TEST_CASE("the loss: L_sem is the strategy over the per-hypothesis PDT losses, L
     const auto logits = torch::randn({2, 3, 16, 16}, torch::requires_grad());
     auto t = random_targets(2, 16);
     const auto valid = torch::ones({2, 16, 16});
-    // The per-hypothesis losses with the paper's perspectives are the library's PDT ones.
-    const auto mine = vn::per_hypothesis_loss(vn::pdt_perspectives(), 1e-6, logits, t.label, valid);
-    const auto library = vita::strategy::pdt{}.per_hypothesis(logits, t.label, valid);
-    CHECK(torch::allclose(mine, library, 1e-6, 1e-7));
-
     // A1's perspective is SAM2's mask loss: 20 x focal(0.25, 2) + Dice with +1 smoothing.
     const auto x = logits.select(1, 0).detach();
     const auto y = t.label.clone();
@@ -282,7 +277,10 @@ TEST_CASE("the loss: L_sem is the strategy over the per-hypothesis PDT losses, L
     const auto pt = torch::sigmoid(x) * yy + (1 - torch::sigmoid(x)) * (1 - yy);
     const auto focal_px = (0.25 * yy + 0.75 * (1 - yy)) * ce * (1 - pt).pow(2);
     const auto focal = (focal_px * ok).sum({1, 2}) / ok.sum({1, 2});
-    const auto a1 = vn::per_hypothesis_loss({vn::sam2_mask_perspective()}, 0.5, x.unsqueeze(1), y, valid);
+    vn::VitaLoss a1_loss;
+    a1_loss.perspectives = {vn::sam2_mask_perspective()};
+    a1_loss.tversky_eps = 0.5;
+    const auto a1 = a1_loss.semantic_loss().per_image(x.unsqueeze(1), y, valid);
     CHECK(torch::allclose(a1.squeeze(1), 20 * focal + dice, 1e-5, 1e-6));
 
     // The composition, with the terms returned separately.
@@ -297,9 +295,8 @@ TEST_CASE("the loss: L_sem is the strategy over the per-hypothesis PDT losses, L
     CHECK(std::isfinite(terms.distill.item<double>()));  // the NaN depth holes are ignored
     CHECK(terms.total.item<double>() ==
           Approx(terms.semantic.item<double>() + 2 * (terms.geometric.item<double>() + terms.distill.item<double>())));
-    const auto per = vn::per_hypothesis_loss(loss.perspectives, loss.tversky_eps,
-                                             vn::upsample_logits(out.semantic_logits, 64, 64), t.label,
-                                             torch::ones({2, 64, 64}));
+    const auto per = loss.semantic_loss().per_image(vn::upsample_logits(out.semantic_logits, 64, 64), t.label,
+                                                    torch::ones({2, 64, 64}));
     CHECK(terms.semantic.item<double>() == Approx(per.sum(1).mean().item<double>()));
     loss.strategy = vn::semantic_strategy::wta;
     CHECK(loss(out, t).semantic.item<double>() == Approx(std::get<0>(per.min(1)).mean().item<double>()));

@@ -168,6 +168,16 @@ struct pdt : loss_interface<pdt_formula>
         p.perspectives = {{-1.0, 0.2, 3.0, 0.3}, {-1.0, 0.5, 1.0, 1.0}, {-1.0, 0.8, 0.3, 3.0}};
         return p;
     }
+
+    /// SAM2's mask loss (GeNIE's A1 baseline) as one perspective: 20 · focal(α 0.25, γ 2) + Dice,
+    /// with SAM2's +1 smoothing (Tversky α_FP = α_FN = 0.5, ε = 0.5).
+    static pdt sam2_mask()
+    {
+        pdt p;
+        p.perspectives = {{0.25, 2.0, 0.5, 0.5, /*focal_weight=*/20.0, /*tversky_weight=*/1.0}};
+        p.tversky_eps = 0.5;
+        return p;
+    }
 };
 
 }  // namespace vita::loss

@@ -12,10 +12,9 @@
 #include <vita/backend/torch.hpp>
 #include <vita/core/check.hpp>
 #include <vita/core/error.hpp>
-#include <vita/loss/focal.hpp>
+#include <vita/loss/pdt.hpp>
 #include <vita/loss/smooth_l1.hpp>
 #include <vita/loss/ssi_depth.hpp>
-#include <vita/loss/tversky.hpp>
 #include <vita/nn/sam2/utils.hpp>
 #include <vita/nn/vita/inference.hpp>
 #include <vita/nn/vita/vita_model.hpp>
@@ -26,57 +25,16 @@
 
 namespace vita::nn::vita {
 
-/// One semantic token's perspective: focal and Tversky parameters and the weights of the two terms
-/// (the shape of `vita::loss::perspective` of the per-hypothesis PDT loss).
-struct perspective
-{
-    double focal_alpha = 0.5;     ///< focal class balance α ∈ [0, 1] (< 0 disables it)
-    double focal_gamma = 2.0;     ///< focal focusing exponent γ ≥ 0
-    double alpha_fp = 1.0;        ///< Tversky false-positive weight ≥ 0
-    double alpha_fn = 1.0;        ///< Tversky false-negative weight ≥ 0
-    double focal_weight = 1.0;    ///< weight of the focal term ≥ 0
-    double tversky_weight = 1.0;  ///< weight of the Tversky term ≥ 0
-};
+/// One semantic token's perspective: the library's PDT perspective (focal and Tversky
+/// parameters and the weights of the two terms).
+using ::vita::loss::perspective;
 
-/// The paper's three PDT perspectives (Sec. IV-B; the reading of `vita::strategy::pdt`): con, neu, agg.
-inline std::vector<perspective> pdt_perspectives()
-{
-    return {{0.2, 2.0, 3.0, 0.3, 1.0, 1.0}, {0.5, 2.0, 1.0, 1.0, 1.0, 1.0}, {0.8, 2.0, 0.3, 3.0, 1.0, 1.0}};
-}
+/// The paper's three PDT perspectives (Sec. IV-B, the library's defaults): con, neu, agg.
+inline std::vector<perspective> pdt_perspectives() { return ::vita::loss::pdt{}.perspectives; }
 
 /// SAM2's mask loss as one perspective (GeNIE / A1): sigmoid focal α 0.25, γ 2, weight 20, plus
-/// Dice weight 1. Dice with SAM2's +1 smoothing, 1 − (2TP + 1)/(Σp + Σy + 1), is Tversky with
-/// α_FP = α_FN = 0.5 and ε = 0.5 (use it with `tversky_eps = 0.5`).
-inline perspective sam2_mask_perspective() { return {0.25, 2.0, 0.5, 0.5, 20.0, 1.0}; }
-
-/// The per-hypothesis semantic losses \f$\mathcal L_{bk}\f$ (Eq. L_k, Sec. III-D), (B, K):
-/// \f[ \mathcal L_{bk} = w^{f}_k\,\mathcal L_{focal}(M_{bk}, Y_b;\alpha_k,\gamma_k)
-///     + w^{t}_k\,\mathcal L_{Tversky}(M_{bk}, Y_b;\alpha^{FP}_k,\alpha^{FN}_k,\epsilon), \f]
-/// the library's `loss::focal` and `loss::tversky` per image (label 255 and `valid` = 0 ignored).
-/// This is the one place that builds it; once `vita::loss::pdt::per_image` (the per-hypothesis
-/// PDT loss) is on main, the body becomes that call.
-///
-/// Shapes: logits (B, K, H, W) with K = perspectives.size(); target (B, H, W) in {0, 1, 255};
-/// valid (B, H, W) in {0, 1} → (B, K). Differentiable.
-inline torch::Tensor per_hypothesis_loss(const std::vector<perspective>& perspectives, double tversky_eps,
-                                         const torch::Tensor& logits, const torch::Tensor& target,
-                                         const torch::Tensor& valid)
-{
-    sam2::check_tensor(logits, "semantic_logits", {"B", "K", "H", "W"});
-    if (logits.size(1) != static_cast<std::int64_t>(perspectives.size()))
-        throw shape_error("argument 'semantic_logits' has " + std::to_string(logits.size(1)) + " hypotheses but " +
-                          std::to_string(perspectives.size()) + " perspectives are given; expected one per token");
-    std::vector<torch::Tensor> parts;
-    for (std::size_t k = 0; k < perspectives.size(); ++k) {
-        const auto& p = perspectives[k];
-        const auto x = logits.select(1, static_cast<std::int64_t>(k));
-        const ::vita::loss::focal focal{p.focal_alpha, p.focal_gamma};
-        const ::vita::loss::tversky tversky{p.alpha_fp, p.alpha_fn, tversky_eps};
-        parts.push_back(p.focal_weight * focal.per_image(x, target, valid) +
-                        p.tversky_weight * tversky.per_image(x, target, valid));
-    }
-    return torch::stack(parts, 1);
-}
+/// Dice weight 1; use it with the Tversky ε of `loss::pdt::sam2_mask()` (0.5).
+inline perspective sam2_mask_perspective() { return ::vita::loss::pdt::sam2_mask().perspectives.front(); }
 
 /// How the K semantic per-hypothesis losses are combined (the library's strategies; PDT is
 /// `independent` over the three diversified perspectives, Fig. 4 compares the others).
@@ -134,6 +92,16 @@ struct VitaLoss
     double smooth_l1_beta = 1.0;     ///< ≥ 0
     double ssi_eps = 1e-6;           ///< > 0
 
+    /// The per-hypothesis semantic loss L_bk (Eq. L_k): the library's PDT loss with these
+    /// perspectives, one per semantic token.
+    ::vita::loss::pdt semantic_loss() const
+    {
+        ::vita::loss::pdt pdt;
+        pdt.perspectives = perspectives;
+        pdt.tversky_eps = tversky_eps;
+        return pdt;
+    }
+
     /// L_sem from per-hypothesis losses (B, K) with the chosen strategy.
     torch::Tensor combine(const torch::Tensor& per_hypothesis) const
     {
@@ -166,7 +134,7 @@ struct VitaLoss
         const auto m = upsample_logits(out.semantic_logits, h, w);
 
         VitaLossTerms terms;
-        terms.semantic = combine(per_hypothesis_loss(perspectives, tversky_eps, m, label, valid));
+        terms.semantic = combine(semantic_loss().per_image(m, label, valid));
         terms.geometric = torch::zeros({}, m.options());
         terms.distill = torch::zeros({}, m.options());
         if (out.geometric_logits.defined()) {
