@@ -12,14 +12,14 @@
 #include <vita/core/memory.hpp>
 #include <vita/nn/sam2/config.hpp>
 #include <vita/nn/sam2/sam2_image_model.hpp>
-#include <vita/nn/vita/config.hpp>
-#include <vita/nn/vita/inference.hpp>
-#include <vita/nn/vita/vita_model.hpp>
+#include <vita/nn/vita_model/config.hpp>
+#include <vita/nn/vita_model/inference.hpp>
+#include <vita/nn/vita_model/vita_model.hpp>
 
 namespace {
 
 namespace sam2 = vita::nn::sam2;
-namespace vn = vita::nn::vita;
+namespace vn = vita::nn::vita_model;
 
 constexpr std::int64_t side = 512;
 

@@ -23,9 +23,9 @@
 #include <torch/torch.h>
 
 #include <vita/core/error.hpp>
-#include <vita/nn/vita/checkpoint.hpp>
-#include <vita/nn/vita/inference.hpp>
-#include <vita/nn/vita/vita_model.hpp>
+#include <vita/nn/vita_model/checkpoint.hpp>
+#include <vita/nn/vita_model/inference.hpp>
+#include <vita/nn/vita_model/vita_model.hpp>
 #include <vita/cv/colormap.hpp>
 #include <vita/cv/image_io.hpp>
 #include <vita/cv/panel.hpp>
@@ -38,7 +38,7 @@
 namespace vita::app {
 namespace {
 
-namespace vn = nn::vita;
+namespace vn = nn::vita_model;
 
 struct infer_run
 {

@@ -2,7 +2,7 @@
 //   vita model info --config C [--image-size S] [--json] [--list]
 //   vita model init --config C [--image-size S] [--init sam2.pt] --out M.pt
 // C is a built-in preset (a1-genie ... a5-vita, and the -cpu twins) or a YAML file of the keys
-// of <vita/nn/vita/config.hpp> (examples/ablations/*.yaml); YAML maps and lists are read as
+// of <vita/nn/vita_model/config.hpp> (examples/ablations/*.yaml); YAML maps and lists are read as
 // dotted keys (perspectives: [{focal_alpha: 0.2, ...}] → perspectives.0.focal_alpha).
 #include <cmath>
 #include <cstdint>
@@ -22,10 +22,10 @@
 #endif
 
 #include <vita/core/error.hpp>
-#include <vita/nn/vita/checkpoint.hpp>
-#include <vita/nn/vita/config.hpp>
-#include <vita/nn/vita/parameters.hpp>
-#include <vita/nn/vita/vita_model.hpp>
+#include <vita/nn/vita_model/checkpoint.hpp>
+#include <vita/nn/vita_model/config.hpp>
+#include <vita/nn/vita_model/parameters.hpp>
+#include <vita/nn/vita_model/vita_model.hpp>
 #include <vita/nn/checkpoint/load.hpp>
 
 #include "registry.hpp"
@@ -33,7 +33,7 @@
 namespace vita::app {
 namespace {
 
-namespace vn = nn::vita;
+namespace vn = nn::vita_model;
 
 #ifdef VITA_APP_WITH_YAML
 /// The YAML document as flat key/value pairs (maps joined with '.', list items by index).

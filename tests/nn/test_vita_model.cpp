@@ -1,4 +1,4 @@
-// The ViTA model (vita/nn/vita/): parameter counts of the presets, gradients, the A4 isolation,
+// The ViTA model (vita/nn/vita_model/): parameter counts of the presets, gradients, the A4 isolation,
 // inference through the library's post-processing, the loss terms, configurations, SAM2
 // initialisation and model files.
 #include <catch2/catch.hpp>
@@ -11,18 +11,18 @@
 
 #include <vita/nn/checkpoint/state_dict.hpp>
 #include <vita/nn/sam2/sam2_image_model.hpp>
-#include <vita/nn/vita/checkpoint.hpp>
-#include <vita/nn/vita/config.hpp>
-#include <vita/nn/vita/inference.hpp>
-#include <vita/nn/vita/loss.hpp>
-#include <vita/nn/vita/parameters.hpp>
-#include <vita/nn/vita/vita_model.hpp>
+#include <vita/nn/vita_model/checkpoint.hpp>
+#include <vita/nn/vita_model/config.hpp>
+#include <vita/nn/vita_model/inference.hpp>
+#include <vita/nn/vita_model/loss.hpp>
+#include <vita/nn/vita_model/parameters.hpp>
+#include <vita/nn/vita_model/vita_model.hpp>
 #include <vita/pipeline/postprocess.hpp>
 #include <vita/loss/pdt.hpp>
 
 #include "test_checkpoint_support.hpp"
 
-namespace vn = vita::nn::vita;
+namespace vn = vita::nn::vita_model;
 namespace s2 = vita::nn::sam2;
 using Catch::Matchers::Contains;
 

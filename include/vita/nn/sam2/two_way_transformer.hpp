@@ -185,7 +185,7 @@ struct TwoWayTransformerOptions
 /// Shapes: image_embedding (B, D, h, w), image_pe (B, D, h, w), point_embedding (B, T, D) →
 /// queries (B, T, D), keys (B, h·w, D) (image tokens row-major, y outer). `token_mask` (optional,
 /// boolean (T, T)) is passed to every block's token self-attention (ViTA's "without CMT"
-/// ablation, <vita/nn/vita/vita_model.hpp>); undefined (the default) is the official transformer.
+/// ablation, <vita/nn/vita_model/vita_model.hpp>); undefined (the default) is the official transformer.
 ///
 /// @code
 /// vita::nn::sam2::TwoWayTransformer tr(vita::nn::sam2::TwoWayTransformerOptions{});

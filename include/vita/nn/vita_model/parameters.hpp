@@ -9,9 +9,9 @@
 #include <torch/torch.h>
 
 #include <vita/core/error.hpp>
-#include <vita/nn/vita/vita_model.hpp>
+#include <vita/nn/vita_model/vita_model.hpp>
 
-namespace vita::nn::vita {
+namespace vita::nn::vita_model {
 
 /// One component's parameter count (buffers, such as SAM2's random-Fourier matrix, excluded).
 struct ParameterCount
@@ -65,4 +65,4 @@ inline std::int64_t inference_parameters(const VitaModelImpl& model)
     return n;
 }
 
-}  // namespace vita::nn::vita
+}  // namespace vita::nn::vita_model

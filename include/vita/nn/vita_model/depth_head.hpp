@@ -13,7 +13,7 @@
 #include <vita/core/error.hpp>
 #include <vita/nn/sam2/utils.hpp>
 
-namespace vita::nn::vita {
+namespace vita::nn::vita_model {
 
 /// Options of `AuxDepthHead`: `AuxDepthHeadOptions(256).channels(64)`.
 struct AuxDepthHeadOptions
@@ -36,7 +36,7 @@ struct AuxDepthHeadOptions
 /// Shapes: fpn = {(B, C, S/4, S/4), (B, C, S/8, S/8), (B, C, S/16, S/16)} → (B, S/4, S/4).
 ///
 /// @code
-/// vita::nn::vita::AuxDepthHead head(vita::nn::vita::AuxDepthHeadOptions(256));
+/// vita::nn::vita_model::AuxDepthHead head(vita::nn::vita_model::AuxDepthHeadOptions(256));
 /// auto depth = head(features.backbone_fpn);
 /// @endcode
 class AuxDepthHeadImpl : public torch::nn::Module
@@ -95,4 +95,4 @@ private:
 };
 TORCH_MODULE(AuxDepthHead);
 
-}  // namespace vita::nn::vita
+}  // namespace vita::nn::vita_model

@@ -15,11 +15,11 @@
 
 #include <vita/core/error.hpp>
 #include <vita/nn/sam2/config.hpp>
-#include <vita/nn/vita/inference.hpp>
-#include <vita/nn/vita/loss.hpp>
-#include <vita/nn/vita/options.hpp>
+#include <vita/nn/vita_model/inference.hpp>
+#include <vita/nn/vita_model/loss.hpp>
+#include <vita/nn/vita_model/options.hpp>
 
-namespace vita::nn::vita {
+namespace vita::nn::vita_model {
 
 /// One ViTA variant. `model.trunk()` is always `sam2::hiera_options(encoder)`; `model_options()`
 /// returns the model part.
@@ -439,4 +439,4 @@ inline VitaConfig config_from_key_values(const std::vector<std::pair<std::string
     return c;
 }
 
-}  // namespace vita::nn::vita
+}  // namespace vita::nn::vita_model

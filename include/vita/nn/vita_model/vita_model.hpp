@@ -23,10 +23,10 @@
 #include <vita/nn/sam2/sam2_image_model.hpp>
 #include <vita/nn/sam2/two_way_transformer.hpp>
 #include <vita/nn/sam2/utils.hpp>
-#include <vita/nn/vita/depth_head.hpp>
-#include <vita/nn/vita/options.hpp>
+#include <vita/nn/vita_model/depth_head.hpp>
+#include <vita/nn/vita_model/options.hpp>
 
-namespace vita::nn::vita {
+namespace vita::nn::vita_model {
 
 /// What `VitaModel::forward` returns.
 struct VitaOutput
@@ -44,7 +44,7 @@ struct VitaOutput
 ///    \f$Q = [\mathbf{q}^{p}_{1..N_p};\ \mathbf{q}^{s}_{1..K_s};\ \mathbf{q}^{g}_{1..K_g}]\f$, learnable
 ///    (N(0, 1) like `nn.Embedding`), no user prompt; keys/values E + the dense no-mask embedding,
 ///    with SAM2's random-Fourier dense positional encoding (any resolution). (Q', U₀) = TwoWay(E, PE, Q).
-///    `cross_modal` decides how the groups share it (see `vita::nn::vita::cross_modal`).
+///    `cross_modal` decides how the groups share it (see `vita::nn::vita_model::cross_modal`).
 /// 3. Heads (Sec. III-C, III-E): U = SAM2's upscaling of the image tokens with the high-res skips
 ///    (B, D/8, S/4, S/4); \f$\mathbf{M}_k = \mathrm{MLP}_k(\mathbf{q}'_k)\cdot U\f$ per semantic token
 ///    and \f$\mathbf{G}_c = \mathrm{MLP}_c(\mathbf{q}'_c)\cdot U\f$ per geometric token
@@ -62,7 +62,7 @@ struct VitaOutput
 /// `vita::shape_error` naming the argument.
 ///
 /// @code
-/// vita::nn::vita::VitaModel model(vita::nn::vita::vita_model_options(vita::nn::sam2::model_size::base_plus, 512));
+/// vita::nn::vita_model::VitaModel model(vita::nn::vita_model::vita_model_options(vita::nn::sam2::model_size::base_plus, 512));
 /// auto out = model(x);   // out.semantic_logits (B, 3, 128, 128)
 /// @endcode
 class VitaModelImpl : public torch::nn::Module
@@ -247,4 +247,4 @@ private:
 };
 TORCH_MODULE(VitaModel);
 
-}  // namespace vita::nn::vita
+}  // namespace vita::nn::vita_model

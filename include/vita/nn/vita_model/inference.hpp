@@ -18,13 +18,13 @@
 #include <vita/fusion/semantic_only.hpp>
 #include <vita/fusion/weighted_geometric_mean.hpp>
 #include <vita/nn/sam2/utils.hpp>
-#include <vita/nn/vita/vita_model.hpp>
+#include <vita/nn/vita_model/vita_model.hpp>
 #include <vita/pipeline/postprocess.hpp>
 #include <vita/uncertainty/entropy.hpp>
 #include <vita/uncertainty/stddev.hpp>
 #include <vita/uncertainty/variance.hpp>
 
-namespace vita::nn::vita {
+namespace vita::nn::vita_model {
 
 /// The maps of `infer`, each (B, H, W) at the requested output size, float.
 struct VitaInference
@@ -71,8 +71,8 @@ inline torch::Tensor upsample_logits(const torch::Tensor& logits, std::int64_t h
 /// Shapes: out.semantic_logits (B, K_s, h, w), out.geometric_logits (B, 2, h, w) or undefined → maps (B, H, W).
 ///
 /// @code
-/// auto maps = vita::nn::vita::infer(model->forward(x), 512, 512);   // the paper's policies
-/// auto mine = vita::nn::vita::infer(out, 512, 512, vita::pipeline::postprocess<vita::uncertainty::variance, my_fusion>{});
+/// auto maps = vita::nn::vita_model::infer(model->forward(x), 512, 512);   // the paper's policies
+/// auto mine = vita::nn::vita_model::infer(out, 512, 512, vita::pipeline::postprocess<vita::uncertainty::variance, my_fusion>{});
 /// @endcode
 template <class Measure = ::vita::uncertainty::variance, class Fusion = ::vita::fusion::conservative_product>
 VitaInference infer(const VitaOutput& out, std::int64_t height, std::int64_t width,
@@ -131,4 +131,4 @@ inline VitaInference infer(const VitaOutput& out, std::int64_t height, std::int6
     throw argument_error("argument 'measure' is not a known uncertainty measure");
 }
 
-}  // namespace vita::nn::vita
+}  // namespace vita::nn::vita_model

@@ -19,10 +19,10 @@
 #include <vita/nn/checkpoint/save.hpp>
 #include <vita/nn/checkpoint/state_dict.hpp>
 #include <vita/nn/checkpoint/value.hpp>
-#include <vita/nn/vita/config.hpp>
-#include <vita/nn/vita/vita_model.hpp>
+#include <vita/nn/vita_model/config.hpp>
+#include <vita/nn/vita_model/vita_model.hpp>
 
-namespace vita::nn::vita {
+namespace vita::nn::vita_model {
 
 /// What `init_from_sam2` did.
 struct Sam2InitReport
@@ -160,4 +160,4 @@ inline std::pair<VitaConfig, VitaModel> load_vita_model(const std::string& path)
     return {std::move(config), std::move(model)};
 }
 
-}  // namespace vita::nn::vita
+}  // namespace vita::nn::vita_model

@@ -16,14 +16,14 @@
 #include <vita/loss/smooth_l1.hpp>
 #include <vita/loss/ssi_depth.hpp>
 #include <vita/nn/sam2/utils.hpp>
-#include <vita/nn/vita/inference.hpp>
-#include <vita/nn/vita/vita_model.hpp>
+#include <vita/nn/vita_model/inference.hpp>
+#include <vita/nn/vita_model/vita_model.hpp>
 #include <vita/strategy/amcl.hpp>
 #include <vita/strategy/independent.hpp>
 #include <vita/strategy/relaxed_wta.hpp>
 #include <vita/strategy/wta.hpp>
 
-namespace vita::nn::vita {
+namespace vita::nn::vita_model {
 
 /// One semantic token's perspective: the library's PDT perspective (focal and Tversky
 /// parameters and the weights of the two terms).
@@ -75,7 +75,7 @@ struct VitaLossTerms
 /// Parameters are read at every call. Throws `vita::argument_error` naming a missing target.
 ///
 /// @code
-/// vita::nn::vita::VitaLoss loss;   // PDT, λ_geo = 2
+/// vita::nn::vita_model::VitaLoss loss;   // PDT, λ_geo = 2
 /// auto terms = loss(model->forward(x), {label, {}, slope, elev, {}, depth, {}});
 /// terms.total.backward();
 /// @endcode
@@ -173,4 +173,4 @@ private:
     }
 };
 
-}  // namespace vita::nn::vita
+}  // namespace vita::nn::vita_model

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
 /// The architecture options of the ViTA model (paper Sec. III-A to III-E, Fig. 2) and the closed
-/// choices that they and the variant configurations (<vita/nn/vita/config.hpp>) are made of.
+/// choices that they and the variant configurations (<vita/nn/vita_model/config.hpp>) are made of.
 ///
-/// Note on the namespace: inside `vita::nn::vita`, an unqualified `vita::` names this namespace,
+/// Note on the namespace: inside `vita::nn::vita_model`, an unqualified `vita::` names this namespace,
 /// so the code here always writes `::vita::` for the library.
 
 #include <cstdint>
@@ -19,7 +19,7 @@
 #include <vita/nn/sam2/hiera.hpp>
 #include <vita/nn/sam2/two_way_transformer.hpp>
 
-namespace vita::nn::vita {
+namespace vita::nn::vita_model {
 
 /// How the semantic and geometric tokens share the Cross-Modal Transformer (paper Sec. III-B;
 /// the "CMT" column of the ablation table, A4 vs A5).
@@ -52,8 +52,8 @@ enum class dense_embedding { no_mask, learned };
 /// construction. `image_size` must be a multiple of the trunk's input multiple (32).
 ///
 /// @code
-/// auto o = vita::nn::vita::VitaModelOptions(vita::nn::sam2::hiera_options(vita::nn::sam2::model_size::base_plus), 512);
-/// vita::nn::vita::VitaModel model(o.semantic_tokens(3).geometric_tokens(2));
+/// auto o = vita::nn::vita_model::VitaModelOptions(vita::nn::sam2::hiera_options(vita::nn::sam2::model_size::base_plus), 512);
+/// vita::nn::vita_model::VitaModel model(o.semantic_tokens(3).geometric_tokens(2));
 /// @endcode
 struct VitaModelOptions
 {
@@ -116,4 +116,4 @@ inline VitaModelOptions vita_model_options(sam2::model_size size, std::int64_t i
     return VitaModelOptions(sam2::hiera_options(size), image_size);
 }
 
-}  // namespace vita::nn::vita
+}  // namespace vita::nn::vita_model
