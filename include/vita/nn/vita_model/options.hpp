@@ -68,8 +68,8 @@ struct VitaModelOptions
     TORCH_ARG(std::int64_t, prompt_tokens) = 4;           ///< N_p >= 1 learnable traversability prompts
     TORCH_ARG(std::int64_t, semantic_tokens) = 3;         ///< K_s >= 1 (1 or 3: con, neu, agg)
     TORCH_ARG(std::int64_t, geometric_tokens) = 2;        ///< K_g: 0 or 2 (slope, elev)
-    TORCH_ARG(vita::cross_modal, cross_modal) = vita::cross_modal::joint;
-    TORCH_ARG(vita::dense_embedding, dense_embedding) = vita::dense_embedding::no_mask;
+    TORCH_ARG(vita_model::cross_modal, cross_modal) = vita_model::cross_modal::joint;
+    TORCH_ARG(vita_model::dense_embedding, dense_embedding) = vita_model::dense_embedding::no_mask;
     TORCH_ARG(bool, aux_depth) = true;                    ///< build the training-only depth head
     TORCH_ARG(std::int64_t, aux_depth_channels) = 64;     ///< width of the depth head
     TORCH_ARG(bool, freeze_encoder) = false;              ///< trunk + neck without gradients (SAM2-FZ)
@@ -100,7 +100,7 @@ public:
                   "is " + std::to_string(semantic_tokens_) + " but must be >= 1");
         check_arg(geometric_tokens_ == 0 || geometric_tokens_ == 2, "geometric_tokens",
                   "is " + std::to_string(geometric_tokens_) + " but must be 0 or 2 (slope, elevation)");
-        check_arg(cross_modal_ == vita::cross_modal::joint || geometric_tokens_ > 0, "cross_modal",
+        check_arg(cross_modal_ == vita_model::cross_modal::joint || geometric_tokens_ > 0, "cross_modal",
                   "must be 'joint' without geometric tokens (there is no cross-modal flow to block)");
         check_arg(transformer_.embedding_dim() == hidden_dim_, "transformer",
                   "has embedding_dim " + std::to_string(transformer_.embedding_dim()) + " but hidden_dim is " +

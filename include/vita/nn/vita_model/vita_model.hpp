@@ -98,7 +98,7 @@ public:
         if (options.geometric_tokens() > 0)
             geometric_tokens = register_module("geometric_tokens", torch::nn::Embedding(options.geometric_tokens(), d));
         const auto e = embedding_side();
-        if (options.dense_embedding() == vita::dense_embedding::learned) {
+        if (options.dense_embedding() == vita_model::dense_embedding::learned) {
             dense_embed = register_parameter("dense_embed", torch::randn({1, d, e, e}));
             dense_pe = register_parameter("dense_pe", torch::randn({1, d, e, e}));
         } else {
@@ -142,10 +142,10 @@ public:
         const auto np = options.prompt_tokens(), ks = options.semantic_tokens(), kg = options.geometric_tokens();
 
         VitaOutput out;
-        if (kg == 0 || options.cross_modal() != vita::cross_modal::separate) {
+        if (kg == 0 || options.cross_modal() != vita_model::cross_modal::separate) {
             auto tokens = kg == 0 ? torch::cat({prompts, semantic}, 1)
                                   : torch::cat({prompts, semantic, batch(geometric_tokens->weight)}, 1);
-            const auto mask = options.cross_modal() == vita::cross_modal::masked ? token_mask(tokens.options().device())
+            const auto mask = options.cross_modal() == vita_model::cross_modal::masked ? token_mask(tokens.options().device())
                                                                                    : torch::Tensor{};
             auto [hs, keys] = transformer(src, pe, tokens, mask);
             const auto u = upscaled(keys, f, b);
@@ -207,14 +207,14 @@ private:
 
     torch::Tensor dense_input() const
     {
-        if (options.dense_embedding() == vita::dense_embedding::learned)
+        if (options.dense_embedding() == vita_model::dense_embedding::learned)
             return dense_embed;
         return no_mask_embed->weight.view({1, -1, 1, 1});
     }
 
     torch::Tensor dense_positional_encoding() const
     {
-        if (options.dense_embedding() == vita::dense_embedding::learned)
+        if (options.dense_embedding() == vita_model::dense_embedding::learned)
             return dense_pe;
         return pe_layer->grid(embedding_side(), embedding_side()).unsqueeze(0);
     }
