@@ -2,6 +2,7 @@
 /// @file
 /// The scale-shift-invariant depth loss (Ranftl et al., MiDaS), the auxiliary depth head's loss.
 
+#include <cmath>
 #include <utility>
 
 #include <vita/backend/backend.hpp>
@@ -10,6 +11,27 @@
 #include <vita/loss/reduction.hpp>
 
 namespace vita::loss {
+
+namespace detail {
+
+/// The machine epsilon of the storage type of `like`'s values: 2⁻⁵² for double, 2⁻²³ for float,
+/// 2⁻¹⁰ for half, 2⁻⁷ for bfloat16 (and coarser types). It is read from the backend's rounding of
+/// 1 + 2⁻ᵖ because the torch backend's element type is a run-time property (its dtype), so
+/// `std::numeric_limits` cannot be named generically.
+template <class X>
+double storage_epsilon(const X& like)
+{
+    using B = backend_for_t<X>;
+    const auto one = B::sum(like);  // a single value of the storage type
+    for (int bits : {52, 23, 10}) {
+        const double e = std::ldexp(1.0, -bits);
+        if (B::item(B::full_like(one, 1.0 + e)) != 1.0)
+            return e;
+    }
+    return std::ldexp(1.0, -7);
+}
+
+}  // namespace detail
 
 /// Scale-and-shift-invariant L1 depth loss with a closed-form least-squares alignment per image.
 ///
@@ -26,13 +48,24 @@ namespace vita::loss {
 /// \f$\partial\hat s/\partial\hat d_i = \big((d_i - \bar d) - 2\hat s(\hat d_i - \bar{\hat d})\big)/\sum(\hat d - \bar{\hat d})^2\f$,
 /// \f[ \partial\mathcal L/\partial\hat d_i = \tfrac1n\big(g_i\hat s - G\hat s/n + A\,\partial\hat s/\partial\hat d_i\big). \f]
 ///
-/// Degenerate images: when the prediction is constant over the valid pixels (its variance
-/// \f$\sum(\hat d-\bar{\hat d})^2/n\f$ below `eps`), scale is not identifiable; then
-/// \f$\hat s = 0, \hat t = \bar d\f$ and the loss is the mean absolute deviation of d (gradient 0).
-/// An image without a valid pixel contributes 0. MiDaS chose the same alignment; the paper fits
-/// "over all pixels per image", which is this with `valid` all ones.
+/// Degenerate images: the scale is identifiable only where the prediction varies by more than its
+/// own rounding. With \f$\varepsilon\f$ the machine epsilon of the prediction's storage type
+/// (2⁻²³ for float, 2⁻⁵² for double) and \f$c\f$ = `constant_ulps`, an image is constant when
+/// \f[ \textstyle\sum(\hat d-\bar{\hat d})^2 \le (c\,\varepsilon)^2 \sum \hat d^{\,2}, \f]
+/// that is, when its standard deviation is at most c roundings of its root mean square. Both sides
+/// scale as a², so the test, the loss and ŝ·d̂ do not change when the prediction is multiplied by
+/// any a ≠ 0 (ŝ becomes ŝ/a and the gradient ∂L/∂d̂ becomes (∂L/∂d̂)/a), as long as d̂² stays a
+/// normal number of the storage type. A constant image gets \f$\hat s = 0, \hat t = \bar d\f$ and
+/// the loss is the mean absolute deviation of d (gradient 0). An image without a valid pixel
+/// contributes 0. MiDaS chose the same alignment; the paper fits "over all pixels per image",
+/// which is this with `valid` all ones. (An absolute variance threshold, as before, declared any
+/// prediction with standard deviation ≲ 1e-3 constant: a depth head initialised near zero got a
+/// zero gradient from L_distill and never learnt.)
 ///
-/// Parameters: `eps` = 1e-6 (> 0), the variance below which a prediction counts as constant.
+/// Parameters: `constant_ulps` = 16 (≥ 0), the spread in roundings up to which a prediction counts as
+/// constant. Fitting a scale to rounding noise would give ŝ ~ 1/(ε·|d̂|) and a gradient of that
+/// size; 16 roundings leave a margin over the ≲ 1 rounding of the centred values, and any spread
+/// above it (relative 1.9e-6 in float, 3.6e-15 in double) is fitted. Read at every call.
 /// Shapes: prediction (B, H, W) or (B, K, H, W); target and valid the same or without the K axis.
 ///
 /// @code
@@ -45,7 +78,7 @@ namespace vita::loss {
 /// @endcode
 struct ssi_depth_formula
 {
-    double eps = 1e-6;  ///< prediction variance below which the scale is not identifiable, > 0
+    double constant_ulps = 16;  ///< relative spread, in machine epsilons, up to which a prediction is constant; ≥ 0
 
     /// Implementation hooks of loss_interface.
     template <class P, class Y, class M>
@@ -81,7 +114,7 @@ private:
     template <class P, class Y, class M>
     auto prepare(const P& pred, const Y& target, const M* valid) const
     {
-        check_greater(eps, 0.0, "eps");
+        check_at_least(constant_ulps, 0.0, "constant_ulps");
         return detail::prepare_real(pred, target, valid);
     }
 
@@ -97,7 +130,10 @@ private:
         auto cy = B::mul(B::sub(in.target, B::expand_trailing(mean_y, x)), v);
         auto cxx = detail::sum_pixels(B::square(cx));
         const auto cxy = detail::sum_pixels(B::mul(cx, cy));
-        auto identifiable = B::greater(B::sub(B::div(cxx, n), eps), 0.0);
+        // Σx² = Σ(x − x̄)² + n·x̄² over the valid pixels; constant when Σ(x − x̄)² ≤ (c·ε)²·Σx²
+        const double tau = constant_ulps * detail::storage_epsilon(x);  // the prediction's own rounding
+        const auto sum_xx = B::add(cxx, B::mul(n, B::square(mean_x)));
+        auto identifiable = B::greater(B::sub(cxx, B::mul(sum_xx, tau * tau)), 0.0);
         auto safe_cxx = B::where(identifiable, cxx, B::full_like(cxx, 1.0));
         auto scale = B::mul(B::div(cxy, safe_cxx), identifiable);
         auto shift = B::sub(mean_y, B::mul(scale, mean_x));
