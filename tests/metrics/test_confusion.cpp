@@ -61,18 +61,117 @@ TEST_CASE("micro averaging sums pixels, macro averages images", "[metrics][confu
     REQUIRE(macro.precision == Approx((0.5 + 1.0) / 2));
     REQUIRE(macro.recall == Approx((1.0 + 0.75) / 2));
     REQUIRE(macro.iou == Approx((0.5 + 0.75) / 2));
+    REQUIRE((macro.images.iou == 2 && macro.images.precision == 2 && macro.images.recall == 2));
 }
 
-TEST_CASE("empty denominators give 1, never NaN", "[metrics][confusion]")
+TEST_CASE("empty denominators follow zero_division, never NaN", "[metrics][confusion]")
 {
+    using vita::metrics::zero_division;
     const vita::metrics::binary_counts none{0, 0, 0, 10};  // no positive predicted, none to find
-    REQUIRE(none.iou() == 1.0);
-    REQUIRE(none.precision() == 1.0);
-    REQUIRE(none.recall() == 1.0);
+    REQUIRE(none.iou(zero_division::one) == 1.0);
+    REQUIRE(none.precision(zero_division::one) == 1.0);
+    REQUIRE(none.recall(zero_division::one) == 1.0);
+    REQUIRE(none.iou(zero_division::zero) == 0.0);
+    REQUIRE(none.precision(zero_division::zero) == 0.0);
+    REQUIRE(none.recall(zero_division::zero) == 0.0);
+    REQUIRE_THROWS_WITH(none.iou(zero_division::skip),
+                        Catch::Contains("'zero_division'") && Catch::Contains("iou is 0/0"));
     const vita::metrics::binary_counts missed{0, 0, 4, 6};  // nothing predicted, four missed
-    REQUIRE(missed.precision() == 1.0);
-    REQUIRE(missed.recall() == 0.0);
-    REQUIRE(missed.iou() == 0.0);
+    REQUIRE(missed.precision(zero_division::one) == 1.0);
+    REQUIRE(missed.precision(zero_division::zero) == 0.0);
+    REQUIRE_THROWS_WITH(missed.precision(zero_division::skip), Catch::Contains("precision is 0/0"));
+    for (auto zd : {zero_division::skip, zero_division::zero, zero_division::one}) {
+        REQUIRE(missed.recall(zd) == 0.0);  // defined ratios ignore the rule
+        REQUIRE(missed.iou(zd) == 0.0);
+    }
+}
+
+TEST_CASE("macro averages skip images without positives by default and report how many they average",
+          "[metrics][confusion]")
+{
+    using vita::metrics::zero_division;
+    // Four images of 8 pixels (score 0.9 = predicted, 0.1 = not, 0.5 = predicted: score >= τ):
+    //   image 0: TP 3, FP 1, FN 1, TN 3 → IoU 3/5, precision 3/4, recall 3/4
+    //   image 1: TP 1, FP 2, FN 2, TN 3 → IoU 1/5, precision 1/3, recall 1/3
+    //   image 2: TP 2, FP 0, FN 2, TN 4 → IoU 2/4, precision 2/2, recall 2/4
+    //   image 3: TP 0, FP 0, FN 0, TN 8 → every ratio 0/0 (no traversable pixel, none predicted)
+    const vita::test::vec_tensor<double> score{
+        {4, 2, 4},
+        {0.9, 0.9, 0.5, 0.9, 0.1, 0.1, 0.1, 0.1, /**/ 0.9, 0.9, 0.5, 0.1, 0.1, 0.1, 0.1, 0.1,
+         0.9, 0.5, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, /**/ 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1}};
+    const vita::test::vec_tensor<double> target{
+        {4, 2, 4},
+        {1, 1, 1, 0, 1, 0, 0, 0, /**/ 1, 0, 0, 1, 1, 0, 0, 0,
+         1, 1, 1, 1, 0, 0, 0, 0, /**/ 0, 0, 0, 0, 0, 0, 0, 0}};
+    confusion m;
+    m.add(score, target);
+    const auto& c = m.per_image();
+    REQUIRE(c.size() == 4);
+    REQUIRE((c[0].tp == 3 && c[0].fp == 1 && c[0].fn == 1 && c[0].tn == 3));
+    REQUIRE((c[1].tp == 1 && c[1].fp == 2 && c[1].fn == 2 && c[1].tn == 3));
+    REQUIRE((c[2].tp == 2 && c[2].fp == 0 && c[2].fn == 2 && c[2].tn == 4));
+    REQUIRE((c[3].tp == 0 && c[3].fp == 0 && c[3].fn == 0 && c[3].tn == 8));
+
+    const auto skip = m.scores(average::macro);  // the default rule
+    REQUIRE(skip.iou == Approx((0.6 + 0.2 + 0.5) / 3));
+    REQUIRE(skip.precision == Approx((0.75 + 1.0 / 3 + 1.0) / 3));
+    REQUIRE(skip.recall == Approx((0.75 + 1.0 / 3 + 0.5) / 3));
+    REQUIRE((skip.images.iou == 3 && skip.images.precision == 3 && skip.images.recall == 3));
+    const auto one = m.scores(average::macro, zero_division::one);  // the empty image scores 1
+    REQUIRE(one.iou == Approx((0.6 + 0.2 + 0.5 + 1) / 4));
+    REQUIRE(one.precision == Approx((0.75 + 1.0 / 3 + 1.0 + 1) / 4));
+    REQUIRE((one.images.iou == 4 && one.images.precision == 4 && one.images.recall == 4));
+    const auto zero = m.scores(average::macro, zero_division::zero);  // the empty image scores 0
+    REQUIRE(zero.iou == Approx((0.6 + 0.2 + 0.5) / 4));
+    REQUIRE(zero.recall == Approx((0.75 + 1.0 / 3 + 0.5) / 4));
+    REQUIRE(zero.images.iou == 4);
+    // micro pools TP 6, FP 3, FN 5 over the data set: the same under every rule
+    for (auto zd : {zero_division::skip, zero_division::zero, zero_division::one}) {
+        const auto micro = m.scores(average::micro, zd);
+        REQUIRE(micro.iou == Approx(6.0 / 14));
+        REQUIRE(micro.precision == Approx(6.0 / 9));
+        REQUIRE(micro.recall == Approx(6.0 / 11));
+        REQUIRE(micro.images.iou == 4);
+    }
+}
+
+TEST_CASE("under skip each macro score averages the images where it is defined", "[metrics][confusion]")
+{
+    using vita::metrics::zero_division;
+    // image 0: TP 0, FP 2, FN 0 → IoU 0, precision 0, recall 0/0 (nothing to find)
+    // image 1: TP 0, FP 0, FN 3 → IoU 0, precision 0/0 (nothing predicted), recall 0
+    // image 2: TP 2, FP 1, FN 1 → IoU 1/2, precision 2/3, recall 2/3
+    // image 3: every pixel ignored → not evaluated under any rule
+    const vita::test::vec_tensor<double> score{
+        {4, 1, 6},
+        {0.9, 0.9, 0.1, 0.1, 0.1, 0.1, /**/ 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, /**/ 0.9, 0.9, 0.9, 0.1, 0.1, 0.1,
+         /**/ 0.9, 0.9, 0.9, 0.9, 0.9, 0.9}};
+    const vita::test::vec_tensor<double> target{
+        {4, 1, 6},
+        {0, 0, 0, 0, 0, 0, /**/ 1, 1, 1, 0, 0, 0, /**/ 1, 1, 0, 1, 0, 0, /**/ 255, 255, 255, 255, 255, 255}};
+    confusion m;
+    m.add(score, target);
+    const auto skip = m.scores(average::macro, zero_division::skip);
+    REQUIRE(skip.images.iou == 3);
+    REQUIRE(skip.images.precision == 2);
+    REQUIRE(skip.images.recall == 2);
+    REQUIRE(skip.iou == Approx(0.5 / 3));
+    REQUIRE(skip.precision == Approx((0 + 2.0 / 3) / 2));
+    REQUIRE(skip.recall == Approx((0 + 2.0 / 3) / 2));
+    const auto one = m.scores(average::macro, zero_division::one);
+    REQUIRE((one.images.precision == 3 && one.images.recall == 3));
+    REQUIRE(one.precision == Approx((0 + 1 + 2.0 / 3) / 3));
+    REQUIRE(one.recall == Approx((1 + 0 + 2.0 / 3) / 3));
+    REQUIRE(m.scores(average::micro).images.iou == 3);
+
+    // a data set without any positive: skip leaves no value, zero and one give theirs
+    confusion empty;
+    empty.add(vita::test::vec_tensor<double>{{1, 4}, {0.1, 0.2, 0.3, 0.4}},
+              vita::test::vec_tensor<double>{{1, 4}, {0, 0, 0, 0}});
+    REQUIRE_THROWS_WITH(empty.scores(average::micro), Catch::Contains("'zero_division'") && Catch::Contains("micro iou"));
+    REQUIRE_THROWS_WITH(empty.scores(average::macro), Catch::Contains("'zero_division'") && Catch::Contains("macro iou"));
+    REQUIRE(empty.scores(average::micro, zero_division::one).iou == 1.0);
+    REQUIRE(empty.scores(average::macro, zero_division::zero).recall == 0.0);
 }
 
 TEST_CASE("score and target may come from different backends and element types", "[metrics][confusion]")

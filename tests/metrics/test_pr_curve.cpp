@@ -89,8 +89,8 @@ TEST_CASE("the counts at each threshold are those of a confusion at that thresho
         REQUIRE(a.fp == b.fp);
         REQUIRE(a.fn == b.fn);
         REQUIRE(a.tn == b.tn);
-        REQUIRE(pts[j].precision == Approx(a.precision()));
-        REQUIRE(pts[j].recall == Approx(a.recall()));
+        REQUIRE(pts[j].precision == Approx(a.precision(vita::metrics::zero_division::one)));
+        REQUIRE(pts[j].recall == Approx(a.recall(vita::metrics::zero_division::one)));
     }
 }
 

@@ -40,8 +40,9 @@ struct pr_curve_options
 /// reached. It equals scikit-learn's value whenever the scores lie on the threshold grid;
 /// otherwise each score is floored to the grid (resolution 1/(n − 1)), which can only merge
 /// neighbouring ranks. A perfect ranking separated by a grid threshold gives AP = 1. Counts are
-/// micro (dataset-level); the empty-denominator convention is that of `binary_counts` (precision
-/// 1 where nothing is predicted).
+/// micro (dataset-level); a point's 0/0 is `zero_division::one` (precision 1 where nothing is
+/// predicted, as scikit-learn's `precision_recall_curve` ends; AP does not depend on it, since that
+/// point is weighted by a zero recall step). A pixel is counted positive at t_j iff score ≥ t_j.
 ///
 /// Paper: the paper evaluates at τ = 0.5 (Section IV-A) and notes that the recall loss is "an
 /// artifact of binary thresholding" that planners consuming the continuous score do not see
@@ -114,7 +115,9 @@ public:
             c.fn -= positives_[j];
             c.fp += negatives_[j];
             c.tn -= negatives_[j];
-            out.push_back({grid_[j], c.precision(), c.recall()});
+            // 0/0 is 1: precision where nothing is predicted (scikit-learn's end point; AP weights it
+            // by a zero recall step), recall where nothing is to be found (AP then throws)
+            out.push_back({grid_[j], c.precision(zero_division::one), c.recall(zero_division::one)});
         }
         std::reverse(out.begin(), out.end());
         return out;
