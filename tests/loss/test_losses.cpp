@@ -2,6 +2,7 @@
 // stability at extreme logits, the ignore label, and errors.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <limits>
 #include <utility>
 
@@ -124,8 +125,10 @@ TEMPLATE_LIST_TEST_CASE("losses and gradients stay finite at logits of ±100", "
     auto b = vita::loss::bce{}.value_and_grad(x, y);
     REQUIRE(B::all_finite(b.value));
     REQUIRE(B::all_finite(b.grad));
-    // exactly 100 per wrong pixel of the 8: (100 + 100 + log 2 + ...)/8 — finite and large
-    REQUIRE(host(b.value)[0] > 25.0);
+    // per pixel log(1 + e^−z), z = (2y − 1)x: 100 for each of the two wrong ±100, log 2 at 0,
+    // log1p(e^−17) twice, and below 1e-17 for the three right ones
+    const double expect = (200 + std::log(2.0) + 2 * std::log1p(std::exp(-17.0))) / 8;
+    REQUIRE(host(b.value)[0] == Approx(expect).epsilon(vita::test::tolerance<T>()));
     auto t = vita::loss::tversky{3.0, 0.3}.value_and_grad(x, y);
     REQUIRE(B::all_finite(t.value));
     REQUIRE(B::all_finite(t.grad));
