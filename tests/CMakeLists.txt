@@ -40,7 +40,9 @@ if(VITA_HAS_OPENCV)
   target_link_libraries(vita_tests PRIVATE vita::opencv)
 endif()
 vita_project_target(vita_tests)
-catch_discover_tests(vita_tests TEST_PREFIX "core: " PROPERTIES TIMEOUT 600)
+# A test case that cannot run on this machine (an instruction-set copy the CPU lacks) makes its
+# process exit with 77 (tests/support/isa.hpp), which CTest lists as "Skipped".
+catch_discover_tests(vita_tests TEST_PREFIX "core: " PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 if(VITA_HAS_TORCH)
   file(GLOB VITA_TORCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/nn/test_*.cpp)

@@ -1,4 +1,5 @@
-// The one Catch2 main of every vita test program: prints the library versions and the seed.
+// The one Catch2 main of every vita test program: prints the library versions and the seed, and at
+// the end which instruction-set copies ran and which this CPU could not run (support/isa.hpp).
 #define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
 
@@ -7,11 +8,32 @@
 
 #include <vita/version.hpp>
 
+#include "support/isa.hpp"
 #include "support/random.hpp"
 
 #ifdef VITA_WITH_TORCH
 #include <torch/version.h>
 #endif
+
+namespace {
+
+int test_cases = 0, skipped_test_cases = 0;
+
+// Counts the test cases that called vita::test::skip_test_case.
+struct skip_listener : Catch::TestEventListenerBase
+{
+    using TestEventListenerBase::TestEventListenerBase;
+    void testCaseStarting(Catch::TestCaseInfo const&) override { vita::test::isa_record().case_skipped = false; }
+    void testCaseEnded(Catch::TestCaseStats const&) override
+    {
+        ++test_cases;
+        skipped_test_cases += vita::test::isa_record().case_skipped;
+    }
+};
+
+}  // namespace
+
+CATCH_REGISTER_LISTENER(skip_listener)
 
 int main(int argc, char* argv[])
 {
@@ -25,5 +47,14 @@ int main(int argc, char* argv[])
     std::printf(" | LibTorch %s", TORCH_VERSION);
 #endif
     std::printf(" | seed %u\n", vita::test::seed());
-    return session.run();
+    const int rc = session.run();
+    const auto& tally = vita::test::isa_record();
+    for (const auto& [what, levels] : tally.ran)
+        std::printf("instruction-set copies run for %s: %s\n", what.c_str(), vita::test::isa_list(levels).c_str());
+    for (const auto& [what, levels] : tally.skipped)
+        std::printf("instruction-set copies SKIPPED for %s (this CPU runs up to %s): %s\n", what.c_str(),
+                    vita::isa::to_string(vita::isa::supported()), vita::test::isa_list(levels).c_str());
+    if (skipped_test_cases > 0)
+        std::printf("%d of %d test cases skipped\n", skipped_test_cases, test_cases);
+    return rc == 0 && test_cases > 0 && skipped_test_cases == test_cases ? vita::test::skip_exit_code : rc;
 }

@@ -13,6 +13,7 @@
 #include <vita/uncertainty/entropy.hpp>
 
 #include "support/backends.hpp"
+#include "support/isa.hpp"
 #include "support/random.hpp"
 #include "support/tolerances.hpp"
 
@@ -98,9 +99,11 @@ TEMPLATE_TEST_CASE("the fused host pass equals the generic post-processing", "[p
 
     auto check = [&](const auto& post, const char* what) {
         const auto generic = post(eigen::template make<4>(sem, {images, 3, h, w}), eigen::template make<4>(geo, {images, 2, h, w}));
-        // every instruction-set copy of the fused loops that this CPU can run
-        for (const auto level : {vita::isa::level::baseline, vita::isa::level::avx2, vita::isa::level::avx512}) {
+        // every instruction-set copy of the fused loops that this CPU can run, each once; the
+        // others are reported as skipped (support/isa.hpp)
+        for (const auto level : vita::test::isa_copies("the fused post-processing")) {
             const vita::isa::scoped_limit limit{level};
+            vita::test::ran("the fused post-processing");
             const auto fused = post.fused(sem.data(), geo.data(), {images, 3, h, w});
             INFO(what << ", instruction set " << vita::isa::to_string(vita::isa::active()));
             require_all_close(as_double(fused.probability), host(generic.probability), tol, "P");
