@@ -25,9 +25,11 @@ if(VITA_HAS_TORCH)
   if(TARGET yaml-cpp::yaml-cpp)
     target_link_libraries(vita_cli PRIVATE yaml-cpp::yaml-cpp)
     target_compile_definitions(vita_cli PRIVATE VITA_APP_WITH_YAML=1)
+    set(_vita_cli_yaml 1)
   elseif(TARGET yaml-cpp)
     target_link_libraries(vita_cli PRIVATE yaml-cpp)
     target_compile_definitions(vita_cli PRIVATE VITA_APP_WITH_YAML=1)
+    set(_vita_cli_yaml 1)
   endif()
 endif()
 vita_project_target(vita_cli)
@@ -35,14 +37,18 @@ if(VITA_INSTALL)
   install(TARGETS vita_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# End-to-end runs of the program: every subcommand answers --help; a small synthetic dataset is
-# rendered and evaluated, and the batch pseudo-labeller labels its training split (twice: the
-# second run must skip every image it already labelled).
+# End-to-end runs of the program: every subcommand answers --help; usage errors exit with status 2
+# and one line (test/usage_errors.sh); a small synthetic dataset is rendered and evaluated; and the
+# batch pseudo-labeller labels its training split (twice: the second run must skip every image it
+# already labelled).
 if(VITA_BUILD_TESTS)
   set(_cli $<TARGET_FILE:vita_cli>)
   set(_work ${CMAKE_CURRENT_BINARY_DIR}/cli-test)
   add_test(NAME "cli: every subcommand has --help"
     COMMAND bash -c "set -e; ${_cli} --help; for c in pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2>; do ${_cli} $c --help > /dev/null; done")
+  add_test(NAME "cli: usage errors exit with status 2 and one line on stderr"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/usage_errors.sh ${_cli} ${_work}-usage
+            $<BOOL:${VITA_HAS_TORCH}> $<BOOL:${_vita_cli_yaml}>)
   add_test(NAME "cli: synth renders and evaluates a small dataset"
     COMMAND bash -c "set -e; rm -rf ${_work}; ${_cli} synth --out ${_work}/synth --scenes 6 --size 64 --seed 1 --evaluate; test -s ${_work}/synth/manifest.json; test -s ${_work}/synth/evaluation.json; test -s ${_work}/synth/contact_sheet.png")
   add_test(NAME "cli: pseudo-labels labels the synthetic training split, resumably"

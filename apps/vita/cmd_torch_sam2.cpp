@@ -74,34 +74,39 @@ void add_common_options(CLI::App& cmd, sam2_run& run)
         ->check(CLI::NonNegativeNumber);
 }
 
-/// The model options of `run` (see sam2_config.hpp).
-nn::sam2::Sam2ImageModelOptions resolve_options(const sam2_run& run, const nn::checkpoint::state_dict& tensors)
+/// The model options of `run` that need no checkpoint (a named size or a YAML config), checked
+/// before the checkpoint is read so that a usage error costs no loading; std::nullopt when the
+/// size is to be recognised from the checkpoint (see sam2_config.hpp).
+std::optional<nn::sam2::Sam2ImageModelOptions> options_from_arguments(const sam2_run& run)
 {
     const auto size = run.size_given ? std::optional<std::int64_t>(run.size) : std::nullopt;
     if (run.config.empty())
-        return sam2_options_from_checkpoint(tensors, run.checkpoint, size.value_or(1024));
+        return std::nullopt;
     if (auto named = sam2_named_options(run.config, size.value_or(1024)))
-        return *named;
+        return named;
     if (std::filesystem::is_regular_file(run.config)) {
 #ifdef VITA_APP_WITH_YAML
         return sam2_options_from_yaml(run.config, size);
 #else
-        throw argument_error("--config '" + run.config +
-                             "': this vita was built without yaml-cpp; name a size instead");
+        throw CLI::ValidationError("--config", "'" + run.config +
+                                                   "': this vita was built without yaml-cpp; name a size instead");
 #endif
     }
-    throw argument_error("--config '" + run.config +
-                         "' is neither a model size (tiny, small, base+, large, optionally prefixed by sam2- or "
-                         "sam2.1-) nor an existing YAML file");
+    throw CLI::ValidationError("--config", "'" + run.config +
+                                               "' is neither a model size (tiny, small, base+, large, optionally "
+                                               "prefixed by sam2- or sam2.1-) nor an existing YAML file");
 }
 
 /// Builds the model of `run` and loads its checkpoint strictly, leaving out the video-only tensors.
 nn::sam2::Sam2ImageModel load_sam2(const sam2_run& run)
 {
+    auto options = options_from_arguments(run);
     if (run.threads > 0)
         torch::set_num_threads(run.threads);
     const auto tensors = nn::checkpoint::load_checkpoint(run.checkpoint);
-    nn::sam2::Sam2ImageModel model(resolve_options(run, tensors));
+    nn::sam2::Sam2ImageModel model(options ? *options
+                                           : sam2_options_from_checkpoint(tensors, run.checkpoint,
+                                                                          run.size_given ? run.size : 1024));
     nn::checkpoint::load_state_dict(*model, tensors, {/*strict=*/true, nn::checkpoint::sam2_video_only{}},
                                     "checkpoint '" + run.checkpoint + "'");
     model->eval();
@@ -154,7 +159,8 @@ void encode(const sam2_run& run)
     std::printf("\n");
 }
 
-/// The comma-separated numbers of option value `text`, between `least` and `most` of them.
+/// The comma-separated numbers of option value `text`, between `least` and `most` of them; a
+/// usage error (CLI::ValidationError) otherwise.
 std::vector<double> parse_numbers(const std::string& text, const char* option, std::size_t least, std::size_t most)
 {
     std::vector<double> v;
@@ -169,14 +175,13 @@ std::vector<double> parse_numbers(const std::string& text, const char* option, s
             used = 0;
         }
         if (used == 0 || used != item.size())
-            throw argument_error(std::string(option) + " '" + text + "' has the non-number '" + item + "'");
+            throw CLI::ValidationError(option, "'" + text + "' has the non-number '" + item + "'");
         v.push_back(x);
     }
     if (v.size() < least || v.size() > most)
-        throw argument_error(std::string(option) + " '" + text + "' has " + std::to_string(v.size()) +
-                             " numbers, expected " + (least == most ? std::to_string(least)
-                                                                      : std::to_string(least) + " or " +
-                                                                            std::to_string(most)));
+        throw CLI::ValidationError(option, "'" + text + "' has " + std::to_string(v.size()) + " numbers, expected " +
+                                               (least == most ? std::to_string(least)
+                                                              : std::to_string(least) + " or " + std::to_string(most)));
     return v;
 }
 
@@ -190,21 +195,29 @@ struct predict_prompts
 void predict(const sam2_run& run, const predict_prompts& prompts)
 {
     if (prompts.points.empty() && prompts.box.empty())
-        throw argument_error("vita sam2 predict needs at least one --point or a --box");
+        throw CLI::RequiredError("--point or --box");
+    const auto image = read_color_image(run.image);
+    const nn::sam2::size_hw orig{image.rows, image.cols};
     std::vector<float> coords;
     std::vector<std::int64_t> labels;
     for (const auto& p : prompts.points) {
         const auto v = parse_numbers(p, "--point", 2, 3);
         const auto label = v.size() == 3 ? v[2] : 1.0;
         if (label != 0.0 && label != 1.0)
-            throw argument_error("--point '" + p + "': the label must be 1 (object) or 0 (background)");
+            throw CLI::ValidationError("--point", "'" + p + "': the label must be 1 (object) or 0 (background)");
+        // SAM2 normalises a click by the image's width and height: it must lie on the image
+        if (!(v[0] >= 0 && v[0] <= orig.second && v[1] >= 0 && v[1] <= orig.first))
+            throw CLI::ValidationError("--point", "'" + p + "' lies outside the " + std::to_string(orig.second) + "x" +
+                                                      std::to_string(orig.first) + " image '" + run.image +
+                                                      "'; expected 0 <= x <= " + std::to_string(orig.second) +
+                                                      " and 0 <= y <= " + std::to_string(orig.first));
         coords.insert(coords.end(), {static_cast<float>(v[0]), static_cast<float>(v[1])});
         labels.push_back(static_cast<std::int64_t>(label));
     }
 
+    const auto box_corners = prompts.box.empty() ? std::vector<double>{} : parse_numbers(prompts.box, "--box", 4, 4);
+
     auto model = load_sam2(run);
-    const auto image = read_color_image(run.image);
-    const nn::sam2::size_hw orig{image.rows, image.cols};
     const auto s = model->options.image_size();
     const auto dir = output_folder(run.out);
     c10::InferenceMode inference;
@@ -214,9 +227,8 @@ void predict(const sam2_run& run, const predict_prompts& prompts)
         p.point_coords = nn::sam2::transform_coords(torch::tensor(coords).view({1, n, 2}), orig, s);
         p.point_labels = torch::tensor(labels).view({1, n});
     }
-    if (!prompts.box.empty()) {
-        const auto b = parse_numbers(prompts.box, "--box", 4, 4);
-        const auto box = torch::tensor(std::vector<float>(b.begin(), b.end())).view({1, 4});
+    if (!box_corners.empty()) {
+        const auto box = torch::tensor(std::vector<float>(box_corners.begin(), box_corners.end())).view({1, 4});
         p.boxes = nn::sam2::transform_boxes(box, orig, s);
     }
     const auto features = model->encode_image(nn::sam2::preprocess_image(image, s));

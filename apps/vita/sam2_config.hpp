@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #ifdef VITA_APP_WITH_YAML
 #include <yaml-cpp/yaml.h>
 #endif
@@ -125,8 +127,12 @@ private:
 
 }  // namespace detail
 
-/// The options of an official SAM2 YAML config (e.g. `sam2.1_hiera_b+.yaml`); `image_size`
-/// overrides the config's when set. SAM2.1 when the config sets `no_obj_embed_spatial`.
+/// The options of an official SAM2 YAML config (e.g. `sam2.1_hiera_b+.yaml`). `image_size` (the
+/// command's --size) may restate the config's `model.image_size` but not contradict it: the config
+/// defines the model, its input size included, so a different size would silently run another
+/// model than the one named; that is a usage error (CLI::ValidationError naming --size). It sets
+/// the size of a config without one (SAM2Base's default is then 512). SAM2.1 when the config sets
+/// `no_obj_embed_spatial`.
 inline sam2::Sam2ImageModelOptions sam2_options_from_yaml(const std::string& path,
                                                           std::optional<std::int64_t> image_size)
 {
@@ -248,11 +254,16 @@ inline sam2::Sam2ImageModelOptions sam2_options_from_yaml(const std::string& pat
     const auto encoder_scalp = encoder.get<std::int64_t>("scalp").value_or(0);
     const auto version = model.get<bool>("no_obj_embed_spatial").value_or(false) ? sam2::model_version::sam2_1
                                                                                  : sam2::model_version::sam2;
+    const auto config_size = model.get<std::int64_t>("image_size");
+    if (image_size && config_size && *image_size != *config_size)
+        throw CLI::ValidationError("--size", std::to_string(*image_size) + " contradicts image_size " +
+                                                 std::to_string(*config_size) + " of SAM2 config '" + path +
+                                                 "'; leave --size out or give " + std::to_string(*config_size));
     return sam2::Sam2ImageModelOptions(h, n)
         .scalp(encoder_scalp)
         .mask_decoder(decoder)
         .transformer(sam2::TwoWayTransformerOptions{}.embedding_dim(*d_model))
-        .image_size(image_size.value_or(model.get<std::int64_t>("image_size").value_or(512)))
+        .image_size(image_size.value_or(config_size.value_or(512)))
         .backbone_stride(model.get<std::int64_t>("backbone_stride").value_or(16))
         .version(version);
 }

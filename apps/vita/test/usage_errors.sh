@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Usage errors of the vita program: each exits with status 2 and writes exactly one line to
+# stderr, "vita: error: <what> (see '<command> --help')"; --help and --version exit 0.
+#   usage_errors.sh <vita> <work folder> <with sam2: 0|1> <with yaml: 0|1>
+set -u
+vita=$1 work=$2 with_sam2=$3 with_yaml=$4
+rm -rf "$work" && mkdir -p "$work" || exit 1
+failures=0
+
+# expect <status> <text the one stderr line must contain> -- <command ...>
+expect() {
+    local status=$1 text=$2
+    shift 3
+    local err rc
+    err=$("$@" 2>&1 >/dev/null)
+    rc=$?
+    if [ "$rc" -ne "$status" ]; then
+        echo "FAIL: status $rc, expected $status: $*"; echo "  stderr: $err"; failures=$((failures + 1)); return
+    fi
+    if [ "$status" -eq 2 ] && [ "$(printf '%s\n' "$err" | wc -l)" -ne 1 ]; then
+        echo "FAIL: stderr is not one line: $*"; echo "  stderr: $err"; failures=$((failures + 1)); return
+    fi
+    case "$err" in
+        *"$text"*) echo "ok ($rc): $err" ;;
+        *) echo "FAIL: stderr lacks '$text': $*"; echo "  stderr: $err"; failures=$((failures + 1)) ;;
+    esac
+}
+
+expect 0 "" -- "$vita" --version
+expect 2 "vita: error: A subcommand is required (see 'vita --help')" -- "$vita"
+expect 2 "vita: error: A subcommand is required (see 'vita --help')" -- "$vita" frobnicate
+expect 0 "" -- "$vita" synth --help
+expect 2 "vita: error: --out is required (see 'vita synth --help')" -- "$vita" synth --scenes 2
+expect 2 "vita: error: The following argument was not expected: --bogus (see 'vita synth --help')" \
+    -- "$vita" synth --out "$work/s" --bogus
+expect 2 "vita: error: Could not convert: --scenes = many (see 'vita synth --help')" \
+    -- "$vita" synth --out "$work/s" --scenes many
+expect 2 "vita: error: --depth is required (see 'vita pseudo-labels --help')" -- "$vita" pseudo-labels
+
+if [ "$with_sam2" = 1 ]; then
+    # a 4x3 grey image (OpenCV reads PGM) and a file that stands for the checkpoint: every check
+    # below happens before the checkpoint is read
+    printf 'P2\n4 3\n255\n0 10 20 30\n40 50 60 70\n80 90 100 110\n' > "$work/image.pgm"
+    printf 'not a checkpoint' > "$work/model.pt"
+    common=(--checkpoint "$work/model.pt" --image "$work/image.pgm" --out "$work/o")
+    expect 2 "vita: error: --point: '10,1' lies outside the 4x3 image '$work/image.pgm'; expected 0 <= x <= 4 and 0 <= y <= 3 (see 'vita sam2 predict --help')" \
+        -- "$vita" sam2 predict "${common[@]}" --point 10,1
+    expect 2 "--point: '1,-0.5' lies outside" -- "$vita" sam2 predict "${common[@]}" --point 2,2 --point 1,-0.5
+    expect 2 "--point: '1,1,2': the label must be 1 (object) or 0 (background)" \
+        -- "$vita" sam2 predict "${common[@]}" --point 1,1,2
+    expect 2 "--point: '1,x' has the non-number 'x'" -- "$vita" sam2 predict "${common[@]}" --point 1,x
+    expect 2 "--box: '0,0,1' has 3 numbers, expected 4" -- "$vita" sam2 predict "${common[@]}" --box 0,0,1
+    expect 2 "--point or --box is required (see 'vita sam2 predict --help')" -- "$vita" sam2 predict "${common[@]}"
+    expect 2 "--config: 'huge' is neither a model size" -- "$vita" sam2 encode "${common[@]}" --config huge
+    # a point on the image and a valid config pass the checks: the stand-in checkpoint then fails
+    # to load, a failure on the input (status 1), not a usage error
+    expect 1 "'$work/model.pt' is not a checkpoint" -- "$vita" sam2 predict "${common[@]}" --point 4,3 --config tiny
+    if [ "$with_yaml" = 1 ]; then
+        cat > "$work/small.yaml" <<'YAML'
+model:
+  _target_: sam2.modeling.sam2_base.SAM2Base
+  image_encoder:
+    _target_: sam2.modeling.backbones.image_encoder.ImageEncoder
+    scalp: 1
+    trunk:
+      _target_: sam2.modeling.backbones.hieradet.Hiera
+      embed_dim: 96
+      num_heads: 1
+    neck:
+      _target_: sam2.modeling.backbones.image_encoder.FpnNeck
+      position_encoding:
+        _target_: sam2.modeling.position_encoding.PositionEmbeddingSine
+        num_pos_feats: 256
+      d_model: 256
+      backbone_channel_list: [768, 384, 192, 96]
+  image_size: 1024
+  use_high_res_features_in_sam: true
+  directly_add_no_mem_embed: true
+YAML
+        expect 2 "vita: error: --size: 512 contradicts image_size 1024 of SAM2 config '$work/small.yaml'; leave --size out or give 1024 (see 'vita sam2 encode --help')" \
+            -- "$vita" sam2 encode "${common[@]}" --config "$work/small.yaml" --size 512
+        expect 1 "'$work/model.pt' is not a checkpoint" -- "$vita" sam2 encode "${common[@]}" --config "$work/small.yaml" --size 1024
+        expect 1 "'$work/model.pt' is not a checkpoint" -- "$vita" sam2 encode "${common[@]}" --config "$work/small.yaml"
+    fi
+fi
+
+[ "$failures" -eq 0 ] || { echo "$failures usage-error checks failed"; exit 1; }
+echo "every usage-error check passed"
