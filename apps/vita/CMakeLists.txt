@@ -38,8 +38,9 @@ if(VITA_INSTALL)
 endif()
 
 # End-to-end runs of the program: every subcommand answers --help; usage errors exit with status 2
-# and one line (test/usage_errors.sh); a small synthetic dataset is rendered and evaluated; and the
-# batch pseudo-labeller labels its training split (twice: the second run must skip every image it
+# and one line (test/usage_errors.sh); a small synthetic dataset is rendered and evaluated, its
+# evaluation table asserted within a tolerance (test/check_synth_evaluation.py); and the batch
+# pseudo-labeller labels its training split (twice: the second run must skip every image it
 # already labelled).
 if(VITA_BUILD_TESTS)
   set(_cli $<TARGET_FILE:vita_cli>)
@@ -50,7 +51,7 @@ if(VITA_BUILD_TESTS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/usage_errors.sh ${_cli} ${_work}-usage
             $<BOOL:${VITA_HAS_TORCH}> $<BOOL:${_vita_cli_yaml}>)
   add_test(NAME "cli: synth renders and evaluates a small dataset"
-    COMMAND bash -c "set -e; rm -rf ${_work}; ${_cli} synth --out ${_work}/synth --scenes 6 --size 64 --seed 1 --evaluate; test -s ${_work}/synth/manifest.json; test -s ${_work}/synth/evaluation.json; test -s ${_work}/synth/contact_sheet.png")
+    COMMAND bash -c "set -e; rm -rf ${_work}; ${_cli} synth --out ${_work}/synth --scenes 6 --size 64 --seed 1 --evaluate; test -s ${_work}/synth/manifest.json; test -s ${_work}/synth/contact_sheet.png; python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/check_synth_evaluation.py ${_work}/synth/evaluation.json")
   add_test(NAME "cli: pseudo-labels labels the synthetic training split, resumably"
     COMMAND bash -c "set -e; d=${_work}/synth/train; ${_cli} pseudo-labels --depth $d/depth --labels $d/labels --class-map ${_work}/synth/classes.json --depth-kind inverse_depth --images $d/images --out ${_work}/pl --preview; n=$(ls ${_work}/pl | grep -c slope); test $n -gt 0; ${_cli} pseudo-labels --depth $d/depth --labels $d/labels --class-map ${_work}/synth/classes.json --depth-kind inverse_depth --out ${_work}/pl 2>&1 | tee ${_work}/second.log; grep -q ': 0 labelled' ${_work}/second.log")
   set_tests_properties("cli: pseudo-labels labels the synthetic training split, resumably" PROPERTIES
