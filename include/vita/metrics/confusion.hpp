@@ -15,9 +15,9 @@
 namespace vita::metrics {
 
 /// What a ratio whose denominator is 0 is worth (its numerator is then 0 too), as torchmetrics'
-/// `zero_division`. It happens per image when an image has no positive in the prediction
-/// (precision), in the target (recall), or in either (IoU: prediction and target agree that
-/// there is nothing to find).
+/// `zero_division`. It happens when an image has no positive in the prediction (precision), none
+/// in the target (recall), or none in both (IoU: prediction and target agree that there is
+/// nothing to find).
 ///  - `skip`: the ratio is undefined. A macro average leaves the image out of that score (the
 ///    default: an empty image says nothing about how well positives are found); a single ratio,
 ///    or a micro ratio of a data set without any positive, has no value and throws.
