@@ -90,7 +90,7 @@ struct VitaLoss
     double lambda_slope = 1.0;       ///< ≥ 0
     double lambda_elev = 1.0;        ///< ≥ 0
     double smooth_l1_beta = 1.0;     ///< ≥ 0
-    double ssi_eps = 1e-6;           ///< > 0
+    ::vita::loss::ssi_depth distill_loss{};  ///< L_distill's SSI loss (its constant-prediction rule)
 
     /// The per-hypothesis semantic loss L_bk (Eq. L_k): the library's PDT loss with these
     /// perspectives, one per semantic token.
@@ -155,7 +155,7 @@ struct VitaLoss
             auto [target, ok] = finite_target(t.depth, t.depth_valid);
             const auto pred =
                 upsample_logits(out.aux_depth.unsqueeze(1), t.depth.size(1), t.depth.size(2)).squeeze(1);
-            terms.distill = ::vita::loss::ssi_depth{ssi_eps}.per_image(pred, target, ok).mean();
+            terms.distill = distill_loss.per_image(pred, target, ok).mean();
         }
         terms.total = terms.semantic + lambda_geo * (terms.geometric + terms.distill);
         return terms;
