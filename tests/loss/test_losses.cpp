@@ -12,33 +12,21 @@
 #include <vita/loss/ssi_depth.hpp>
 #include <vita/loss/tversky.hpp>
 
+#include "loss/inputs.hpp"
 #include "loss/reference.hpp"
 #include "support/backends.hpp"
 #include "support/random.hpp"
 #include "support/tolerances.hpp"
 
+using vita::test::as_double;
 using vita::test::host;
+using vita::test::labels_with_ignored;
 using vita::test::require_all_close;
 namespace ref = vita::test::ref;
 
 namespace {
 
-const ref::dims d{2, 3, 5, 6};
-
-template <class T>
-std::vector<T> labels_with_ignored(unsigned salt)
-{
-    auto y = vita::test::bernoulli<T>(d.b * d.pixels(), 0.4, salt);
-    y[3] = T(255);
-    y[d.pixels() + 7] = T(255);
-    return y;
-}
-
-template <class T>
-std::vector<double> as_double(const std::vector<T>& v)
-{
-    return std::vector<double>(v.begin(), v.end());
-}
+const auto& d = vita::test::loss_dims;
 
 }  // namespace
 

@@ -14,26 +14,21 @@
 #include <vita/strategy/relaxed_wta.hpp>
 #include <vita/strategy/wta.hpp>
 
+#include "loss/inputs.hpp"
 #include "loss/reference.hpp"
 #include "support/backends.hpp"
 #include "support/random.hpp"
 #include "support/tolerances.hpp"
 
+using vita::test::as_double;
 using vita::test::host;
+using vita::test::labels_with_ignored;
 using vita::test::require_all_close;
 namespace ref = vita::test::ref;
 
 namespace {
 
-const ref::dims d{2, 3, 5, 6};
-
-template <class T>
-std::vector<T> labels_with_ignored(unsigned salt)
-{
-    auto y = vita::test::bernoulli<T>(d.b * d.pixels(), 0.4, salt);
-    y[4] = T(255);
-    return y;
-}
+const auto& d = vita::test::loss_dims;
 
 /// The reference L_bk of one perspective per hypothesis: w_f · focal(α_k, γ_k) + w_T · Tversky(α_FP,k, α_FN,k).
 std::vector<double> reference_pdt(const std::vector<double>& x, const std::vector<double>& y,
@@ -66,7 +61,7 @@ TEMPLATE_LIST_TEST_CASE("PDT equals focal + Tversky perspective by perspective a
     const auto yv = labels_with_ignored<T>(202);
     const auto x = TestType::template make<4>(xv, {d.b, d.k, d.h, d.w});
     const auto y = TestType::template make<3>(yv, {d.b, d.h, d.w});
-    const std::vector<double> xd(xv.begin(), xv.end()), yd(yv.begin(), yv.end());
+    const auto xd = as_double(xv), yd = as_double(yv);
     const double tol = vita::test::tolerance<T>();
 
     // Sec. IV-B, written out here rather than read from the library's defaults: con, neu, agg.
