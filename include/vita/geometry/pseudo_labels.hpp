@@ -33,6 +33,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -105,35 +106,121 @@ std::int64_t inverse_depth_pass(const T* values, T* inverse, std::int64_t n, dep
     return valid;
 }
 
-/// The per-pixel pass of `pseudo_labeler` over the pixels begin, begin + step, ... before end (a
-/// run of a row with `Unit` = true, where the step is 1, or a column with step W): points (x, y, z)
-/// and normalised inverse depth dd (0 = invalid) in, slope, elevation and validity out. The
-/// neighbours lie at the offsets left, right, up, down (unused where has_* is false, e.g. at the
-/// image border; pass 0). Branch-free over restrict-qualified pointers with the stencil policy
-/// unpacked into loop-invariant values: in that form GCC vectorises the interior of each row with
-/// default flags (through struct members it did not), see <vita/geometry/branchless.hpp>.
-template <bool Unit, class T>
-VITA_INLINE void label_span(std::int64_t step, const T* __restrict x, const T* __restrict y, const T* __restrict z, const T* __restrict dd,
-                T* __restrict out_slope, T* __restrict out_elevation, T* __restrict out_valid, std::int64_t begin,
-                std::int64_t end, std::int64_t left, std::int64_t right, std::int64_t up, std::int64_t down,
-                bool has_left, bool has_right, bool has_up, bool has_down, T r2, bool detect, bool one_sided_border,
-                bool invalid_edges, basic_vec3<T> g, T b, T beta, T depth_ratio_scale)
+/// Steps 1–3 of `pseudo_labeler` on one image, in T: each pixel's point (x, y, z) and normalised
+/// inverse depth d (all four 0 where the pixel is invalid: invalid depth, or a point that is not
+/// finite), the traversable selection for the plane fit (1 where the mask marks a valid pixel,
+/// else 0), and the scale.
+template <class T>
+struct point_image
 {
-    const std::int64_t stride = Unit ? 1 : step;  // a compile-time 1 for the loop that must vectorise
-    for (std::int64_t i = begin; i < end; i += stride) {
-        const basic_vec3<T> p0{x[i], y[i], z[i]};
-        const std::int64_t l = i + left, r = i + right, u = i + up, n = i + down;
-        const basic_vec3<T> tu = tangent(p0, {x[l], y[l], z[l]}, has_left & (dd[l] > 0), {x[r], y[r], z[r]},
-                                         has_right & (dd[r] > 0), r2, detect, one_sided_border, invalid_edges);
-        const basic_vec3<T> tv = tangent(p0, {x[u], y[u], z[u]}, has_up & (dd[u] > 0), {x[n], y[n], z[n]},
-                                         has_down & (dd[n] > 0), r2, detect, one_sided_border, invalid_edges);
-        const basic_vec3<T> normal = cross(tu, tv);  // zero where the stencil gave no tangent
-        const bool ok = (dd[i] > 0) & (squared_norm(normal) > T(0));
-        out_slope[i] = blend(ok, slope_risk(normal, g, dd[i] * depth_ratio_scale), T(0));
-        out_elevation[i] = blend(ok, elevation_risk(dot(p0, g) - b, beta), T(0));
-        out_valid[i] = blend(ok, T(1), T(0));
+    std::int64_t rows, cols;
+    std::unique_ptr<T[]> x, y, z, d, selected;
+    double median_inverse_depth;  ///< D̃
+    double depth_ratio;           ///< D/D̃ = depth_ratio · d: 1 with `scale_rule::median` (d is d/D̃), 1/D̃ with `none`
+
+    /// The points and the selection as the plane fit policies take them.
+    point_set<T> points() const { return {x.get(), y.get(), z.get(), selected.get(), rows * cols}; }
+};
+
+/// Which of a pixel's four stencil neighbours exist (inside the image; validity is tested per pixel).
+struct neighbours
+{
+    bool left, right, up, down;
+};
+
+/// Step 5 of `pseudo_labeler` bound to one image and its ground plane (n_gnd, b): per pixel, the
+/// normal by the bound stencil, then slope risk, elevation risk and validity.
+template <class T>
+struct label_kernel
+{
+    const point_image<T>* in;
+    T* slope;
+    T* elevation;
+    T* valid;
+    central_differences::bound<T> tangent;
+    basic_vec3<T> ground_normal;
+    T offset, beta, depth_ratio;
+
+    /// Labels the pixels begin, begin + stride, ... before end, which have the neighbours `has`:
+    /// stride 1 (a run of a row, `Row` = true) or W (a run of a column).
+    template <bool Row>
+    VITA_INLINE void run(std::int64_t begin, std::int64_t end, neighbours has) const
+    {
+        run<Row>(in->x.get(), in->y.get(), in->z.get(), in->d.get(), slope, elevation, valid, begin, end, has);
     }
-}
+
+    /// Labels every pixel and returns the number of valid ones. The interior rows are one run
+    /// (one vector epilogue instead of one per row); its pixels in the first and last columns see
+    /// the neighbouring row's end as their left or right neighbour and are redone right after, a
+    /// column at a time.
+    std::int64_t operator()() const
+    {
+        const std::int64_t rows = in->rows, cols = in->cols, n = rows * cols;
+        std::int64_t labelled = 0;
+        isa::run([&]() VITA_INLINE_LAMBDA {
+            const auto row = [&](std::int64_t r) VITA_INLINE_LAMBDA {
+                const std::int64_t first = r * cols, last = first + cols - 1;
+                const bool up = r > 0, down = r + 1 < rows;
+                if (cols == 1) {
+                    run<true>(first, first + 1, {false, false, up, down});
+                    return;
+                }
+                run<true>(first, first + 1, {false, true, up, down});
+                run<true>(first + 1, last, {true, true, up, down});
+                run<true>(last, last + 1, {true, false, up, down});
+            };
+            if (rows < 3 || cols < 3) {
+                for (std::int64_t r = 0; r < rows; ++r)
+                    row(r);
+            } else {
+                row(0);
+                run<true>(cols + 1, (rows - 1) * cols - 1, {true, true, true, true});
+                run<false>(cols, (rows - 1) * cols, {false, true, true, true});         // first column
+                run<false>(2 * cols - 1, (rows - 1) * cols, {true, false, true, true});  // last column
+                row(rows - 1);
+            }
+            const T* __restrict v = valid;
+            std::int64_t count = 0;
+            for (std::int64_t i = 0; i < n; ++i)
+                count += static_cast<std::int64_t>(v[i]);
+            labelled = count;
+        });
+        return labelled;
+    }
+
+private:
+    /// The loop of `run`: branch-free, over the arrays as restrict-qualified parameters and the
+    /// members copied into loop-invariant locals. In that form GCC vectorises the runs of rows
+    /// with default flags (<vita/geometry/branchless.hpp>); it does not through the members, nor
+    /// through restrict-qualified local copies of them (it would need more run-time alias checks
+    /// than its limit of 10).
+    template <bool Row>
+    VITA_INLINE void run(const T* __restrict x, const T* __restrict y, const T* __restrict z, const T* __restrict d,
+                         T* __restrict out_slope, T* __restrict out_elevation, T* __restrict out_valid,
+                         std::int64_t begin, std::int64_t end, neighbours has) const
+    {
+        const auto stencil = tangent;
+        const basic_vec3<T> g = ground_normal;
+        const T b = offset, k = beta, ratio = depth_ratio;
+        const std::int64_t cols = in->cols, stride = Row ? 1 : cols;  // a compile-time 1 for the loop that must vectorise
+        // offset 0 where a neighbour is missing: the pixel itself is read and the flag discards it
+        const std::int64_t left = has.left ? -1 : 0, right = has.right ? 1 : 0;
+        const std::int64_t up = has.up ? -cols : 0, down = has.down ? cols : 0;
+        for (std::int64_t i = begin; i < end; i += stride) {
+            const basic_vec3<T> p0{x[i], y[i], z[i]};
+            const std::int64_t l = i + left, r = i + right, u = i + up, n = i + down;
+            const basic_vec3<T> tu = stencil(p0, {x[l], y[l], z[l]}, has.left & (d[l] > 0), {x[r], y[r], z[r]},
+                                             has.right & (d[r] > 0));
+            const basic_vec3<T> tv = stencil(p0, {x[u], y[u], z[u]}, has.up & (d[u] > 0), {x[n], y[n], z[n]},
+                                             has.down & (d[n] > 0));
+            const basic_vec3<T> normal = cross(tu, tv);  // zero where the stencil gave no tangent
+            const bool ok = (d[i] > 0) & (squared_norm(normal) > T(0));
+            out_slope[i] = blend(ok, slope_risk(normal, g, d[i] * ratio), T(0));
+            out_elevation[i] = blend(ok, elevation_risk(dot(p0, g) - b, k), T(0));
+            out_valid[i] = blend(ok, T(1), T(0));
+        }
+    }
+};
 
 }  // namespace detail
 
@@ -183,139 +270,14 @@ struct pseudo_labeler
         check_same_shape({traversable.rows, traversable.cols}, "traversable", shape, "depth");
         check_arg(depth.cols <= std::numeric_limits<std::int32_t>::max(), "depth", "has 2^31 or more columns");
         check_greater(beta, 0.0, "beta");
-        check_greater(stencil.edge_ratio, 1.0, "edge_ratio");
+        const auto tangent = stencil.template bind<T>();  // checks edge_ratio
         if (fallback)
             fallback->check();
-        const std::int64_t rows = depth.rows, cols = depth.cols, n = rows * cols;
-        const auto point = projection.bind(rows, cols);
-        const auto size = static_cast<std::size_t>(n);
+        const auto point = projection.bind(depth.rows, depth.cols);  // checks the projection's parameters
 
-        // 1. inverse depth, 0 where invalid
-        const auto inv = make_buffer_for_overwrite<T>(size);  // every value is written by the pass below
-        const std::int64_t valid_depth = detail::inverse_depth_pass(depth.data, inv.get(), n, input);
-        if (valid_depth == 0)
-            throw argument_error("argument 'depth' has no valid pixel: all " + std::to_string(n) +
-                                 " values are 0, negative, NaN or infinite (read as " + to_string(input) + ")");
-
-        // 2. scale
-        const double median = lower_median_of_positive(inv.get(), size);
-        const double depth_ratio_scale = scale == scale_rule::median ? 1.0 : 1.0 / median;
-        const T scale_factor = scale == scale_rule::median ? static_cast<T>(1.0 / median) : T(1);
-
-        // 3. points per component in T (0 where invalid; a point that is not finite makes its pixel
-        //    invalid), the scaled inverse depth, and the traversable selection for the fit
-        const auto px = make_buffer_for_overwrite<T>(size), py = make_buffer_for_overwrite<T>(size);
-        const auto pz = make_buffer_for_overwrite<T>(size), selected = make_buffer_for_overwrite<T>(size);
-        isa::run([&]() VITA_INLINE_LAMBDA {
-            T* __restrict d = inv.get();
-            T* __restrict x = px.get();
-            T* __restrict y = py.get();
-            T* __restrict z = pz.get();
-            T* __restrict sel = selected.get();
-            // the mask as 0/1 in T first: a loop that mixes its integer type with T does not vectorise
-            const Mask* __restrict mask = traversable.data;
-            for (std::int64_t i = 0; i < n; ++i)
-                sel[i] = mask[i] != 0 ? T(1) : T(0);
-            const auto project = point;  // loop invariants as locals, which the vectoriser needs
-            const T k = scale_factor;
-            const auto width = static_cast<std::int32_t>(cols);  // checked above: < 2^31
-            for (std::int64_t r = 0; r < rows; ++r)
-                for (std::int32_t c = 0; c < width; ++c) {
-                    const std::int64_t i = r * cols + c;
-                    const T di = d[i] * k;
-                    const bool positive = di > T(0);
-                    const vec3 p = project(static_cast<double>(r), static_cast<double>(c),
-                                           static_cast<double>(detail::blend(positive, di, T(1))));
-                    const T xi = static_cast<T>(p.x), yi = static_cast<T>(p.y), zi = static_cast<T>(p.z);
-                    const bool ok = positive & detail::is_finite(xi) & detail::is_finite(yi) & detail::is_finite(zi);
-                    d[i] = detail::blend(ok, di, T(0));
-                    x[i] = detail::blend(ok, xi, T(0));
-                    y[i] = detail::blend(ok, yi, T(0));
-                    z[i] = detail::blend(ok, zi, T(0));
-                    sel[i] = detail::blend(ok & (sel[i] != T(0)), T(1), T(0));
-                }
-        });
-
-        // 4. ground plane over the selected valid pixels
-        const auto fit = [&] { return plane_fit(point_set<T>{px.get(), py.get(), pz.get(), selected.get(), n}); };
-        std::optional<ground_plane> plane = fit();
-        bool used_fallback = false;
-        if (!plane) {
-            const std::int64_t support = point_set<T>{px.get(), py.get(), pz.get(), selected.get(), n}.count();
-            const std::string seen = "argument 'traversable' marks " + std::to_string(support) +
-                                     " pixels of valid depth, which do not determine a ground plane "
-                                     "(fewer than 3, or all on one line)";
-            if (!fallback)
-                throw argument_error(seen + "; mark more ground or set a fallback prior_region");
-            const prior_region region = *fallback;
-            for (std::int64_t r = 0; r < rows; ++r)
-                for (std::int64_t c = 0; c < cols; ++c) {
-                    const std::int64_t i = r * cols + c;
-                    selected[i] = inv[i] > T(0) && region.contains(r, c, rows, cols) ? T(1) : T(0);
-                }
-            plane = fit();
-            if (!plane)
-                throw argument_error(seen + ", and neither does the fallback prior_region (too few valid pixels)");
-            used_fallback = true;
-        }
-        const ground_plane ground = projection.orient(*plane);
-
-        // 5. per-pixel pass in T: normal, slope risk, elevation risk, validity
-        pseudo_labels_result<image<T>> out{image<T>(rows, cols), image<T>(rows, cols), image<T>(rows, cols),
-                                           ground, median, 0, used_fallback};
-        const basic_vec3<T> g = vec3_cast<T>(ground.normal);
-        const T b = static_cast<T>(ground.offset), beta_t = static_cast<T>(beta);
-        const T ratio = static_cast<T>(depth_ratio_scale);
-        const T r2 = static_cast<T>(stencil.edge_ratio * stencil.edge_ratio);
-        const bool detect = stencil.at_edges != occlusion::keep;
-        const bool one_sided_border = stencil.at_border == border::one_sided;
-        const bool invalid_edges = stencil.at_edges == occlusion::invalid;
-        std::int64_t labelled = 0;
-        isa::run([&]() VITA_INLINE_LAMBDA {
-            const auto labels = [&](auto unit, std::int64_t step, std::int64_t begin, std::int64_t end,
-                                    std::int64_t left, std::int64_t right, std::int64_t up,
-                                    std::int64_t down) VITA_INLINE_LAMBDA {
-                detail::label_span<decltype(unit)::value>(
-                    step, px.get(), py.get(), pz.get(), inv.get(), out.slope.values.data(),
-                    out.elevation.values.data(), out.valid.values.data(), begin, end, left, right, up, down,
-                    left != 0, right != 0, up != 0, down != 0, r2, detect, one_sided_border, invalid_edges, g, b,
-                    beta_t, ratio);
-            };
-            const auto span = [&](std::int64_t begin, std::int64_t end, std::int64_t left, std::int64_t right,
-                                  std::int64_t up, std::int64_t down) VITA_INLINE_LAMBDA {
-                labels(std::true_type{}, 1, begin, end, left, right, up, down);
-            };
-            const auto whole_row = [&](std::int64_t r) VITA_INLINE_LAMBDA {
-                const std::int64_t row = r * cols, up = r > 0 ? -cols : 0, down = r + 1 < rows ? cols : 0;
-                if (cols == 1) {
-                    span(row, row + 1, 0, 0, up, down);
-                    return;
-                }
-                span(row, row + 1, 0, 1, up, down);                  // first column: no left neighbour
-                span(row + 1, row + cols - 1, -1, 1, up, down);      // interior
-                span(row + cols - 1, row + cols, -1, 0, up, down);   // last column: no right neighbour
-            };
-            if (rows < 3 || cols < 3) {
-                for (std::int64_t r = 0; r < rows; ++r)
-                    whole_row(r);
-            } else {
-                whole_row(0);
-                // The interior rows as one long loop (one vector epilogue instead of one per row).
-                // Its pixels in the first and last columns see the neighbouring row's end as their
-                // left or right neighbour; they are redone right after, a column at a time.
-                span(cols + 1, (rows - 1) * cols - 1, -1, 1, -cols, cols);
-                labels(std::false_type{}, cols, cols, (rows - 1) * cols, 0, 1, -cols, cols);            // first column
-                labels(std::false_type{}, cols, 2 * cols - 1, (rows - 1) * cols, -1, 0, -cols, cols);  // last column
-                whole_row(rows - 1);
-            }
-            const T* __restrict valid = out.valid.values.data();
-            std::int64_t count = 0;
-            for (std::int64_t i = 0; i < n; ++i)
-                count += static_cast<std::int64_t>(valid[i]);
-            labelled = count;
-        });
-        out.valid_pixels = labelled;
-        return out;
+        const detail::point_image<T> points = project(point, depth, traversable);  // steps 1–3
+        const auto [ground, used_fallback] = fit_ground(points);                   // step 4
+        return label(tangent, points, ground, used_fallback);                      // step 5
     }
 
     /// Backend-generic entry: `depth` (H, W) and `traversable` (H, W) values of any backend
@@ -348,6 +310,128 @@ struct pseudo_labeler
                                            host.median_inverse_depth,
                                            host.valid_pixels,
                                            host.used_fallback};
+    }
+
+private:
+    /// Steps 1–3: inverse depth (0 where invalid), scale, and the points by the bound projection
+    /// `point`, with the traversable selection for the fit.
+    template <class Depth, class Mask, class Point>
+    detail::point_image<std::remove_const_t<Depth>> project(const Point& point, image_view<Depth> depth,
+                                                            image_view<Mask> traversable) const
+    {
+        using T = std::remove_const_t<Depth>;
+        const std::int64_t rows = depth.rows, cols = depth.cols, n = rows * cols;
+        const auto size = static_cast<std::size_t>(n);
+        // every value of the scratch maps is written by the passes below
+        detail::point_image<T> p{rows,
+                                 cols,
+                                 make_buffer_for_overwrite<T>(size),
+                                 make_buffer_for_overwrite<T>(size),
+                                 make_buffer_for_overwrite<T>(size),
+                                 make_buffer_for_overwrite<T>(size),
+                                 make_buffer_for_overwrite<T>(size),
+                                 0.0,
+                                 1.0};
+
+        // 1. inverse depth, 0 where invalid
+        const std::int64_t valid_depth = detail::inverse_depth_pass(depth.data, p.d.get(), n, input);
+        if (valid_depth == 0)
+            throw argument_error("argument 'depth' has no valid pixel: all " + std::to_string(n) +
+                                 " values are 0, negative, NaN or infinite (read as " + to_string(input) + ")");
+
+        // 2. scale
+        p.median_inverse_depth = lower_median_of_positive(p.d.get(), size);
+        p.depth_ratio = scale == scale_rule::median ? 1.0 : 1.0 / p.median_inverse_depth;
+        const T scale_factor = scale == scale_rule::median ? static_cast<T>(1.0 / p.median_inverse_depth) : T(1);
+
+        // 3. points per component in T (0 where invalid; a point that is not finite makes its pixel
+        //    invalid), the scaled inverse depth, and the traversable selection for the fit
+        isa::run([&]() VITA_INLINE_LAMBDA {
+            T* __restrict d = p.d.get();
+            T* __restrict x = p.x.get();
+            T* __restrict y = p.y.get();
+            T* __restrict z = p.z.get();
+            T* __restrict sel = p.selected.get();
+            // the mask as 0/1 in T first: a loop that mixes its integer type with T does not vectorise
+            const Mask* __restrict mask = traversable.data;
+            for (std::int64_t i = 0; i < n; ++i)
+                sel[i] = mask[i] != 0 ? T(1) : T(0);
+            const auto project_pixel = point;  // loop invariants as locals, which the vectoriser needs
+            const T k = scale_factor;
+            const auto width = static_cast<std::int32_t>(cols);  // checked by the caller: < 2^31
+            for (std::int64_t r = 0; r < rows; ++r)
+                for (std::int32_t c = 0; c < width; ++c) {
+                    const std::int64_t i = r * cols + c;
+                    const T di = d[i] * k;
+                    const bool positive = di > T(0);
+                    const vec3 q = project_pixel(static_cast<double>(r), static_cast<double>(c),
+                                                 static_cast<double>(detail::blend(positive, di, T(1))));
+                    const T xi = static_cast<T>(q.x), yi = static_cast<T>(q.y), zi = static_cast<T>(q.z);
+                    const bool ok = positive & detail::is_finite(xi) & detail::is_finite(yi) & detail::is_finite(zi);
+                    d[i] = detail::blend(ok, di, T(0));
+                    x[i] = detail::blend(ok, xi, T(0));
+                    y[i] = detail::blend(ok, yi, T(0));
+                    z[i] = detail::blend(ok, zi, T(0));
+                    sel[i] = detail::blend(ok & (sel[i] != T(0)), T(1), T(0));
+                }
+        });
+        return p;
+    }
+
+    /// A fitted ground plane, oriented by the projection, and whether it came from the fallback region.
+    struct ground_fit
+    {
+        ground_plane plane;
+        bool used_fallback;
+    };
+
+    /// Step 4: the ground plane by the fit policy over the selected valid points; where they give
+    /// none, over the valid points of the `fallback` region, or an `argument_error`.
+    template <class T>
+    ground_fit fit_ground(const detail::point_image<T>& p) const
+    {
+        if (const std::optional<ground_plane> plane = plane_fit(p.points()))
+            return {projection.orient(*plane), false};
+        const std::string seen = "argument 'traversable' marks " + std::to_string(p.points().count()) +
+                                 " pixels of valid depth, which do not determine a ground plane "
+                                 "(fewer than 3, or all on one line)";
+        if (!fallback)
+            throw argument_error(seen + "; mark more ground or set a fallback prior_region");
+        const prior_region region = *fallback;
+        const std::int64_t rows = p.rows, cols = p.cols;
+        const auto in_region = make_buffer_for_overwrite<T>(static_cast<std::size_t>(rows * cols));
+        for (std::int64_t r = 0; r < rows; ++r)
+            for (std::int64_t c = 0; c < cols; ++c) {
+                const std::int64_t i = r * cols + c;
+                in_region[i] = p.d[i] > T(0) && region.contains(r, c, rows, cols) ? T(1) : T(0);
+            }
+        const std::optional<ground_plane> plane =
+            plane_fit(point_set<T>{p.x.get(), p.y.get(), p.z.get(), in_region.get(), rows * cols});
+        if (!plane)
+            throw argument_error(seen + ", and neither does the fallback prior_region (too few valid pixels)");
+        return {projection.orient(*plane), true};
+    }
+
+    /// Step 5: the labels of every pixel by the bound stencil `tangent` and the oriented `ground`.
+    template <class T>
+    pseudo_labels_result<image<T>> label(const central_differences::bound<T>& tangent,
+                                         const detail::point_image<T>& p, const ground_plane& ground,
+                                         bool used_fallback) const
+    {
+        pseudo_labels_result<image<T>> out{image<T>(p.rows, p.cols), image<T>(p.rows, p.cols),
+                                           image<T>(p.rows, p.cols), ground, p.median_inverse_depth, 0,
+                                           used_fallback};
+        const detail::label_kernel<T> kernel{&p,
+                                             out.slope.values.data(),
+                                             out.elevation.values.data(),
+                                             out.valid.values.data(),
+                                             tangent,
+                                             vec3_cast<T>(ground.normal),
+                                             static_cast<T>(ground.offset),
+                                             static_cast<T>(beta),
+                                             static_cast<T>(p.depth_ratio)};
+        out.valid_pixels = kernel();
+        return out;
     }
 };
 
