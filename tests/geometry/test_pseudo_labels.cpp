@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -106,6 +108,136 @@ double sorted_lower_median_inverse_depth(const vita::test::rendering& scene)
             d.push_back(1 / z);
     std::sort(d.begin(), d.end());
     return d[(d.size() - 1) / 2];
+}
+
+/// A straightforward scalar version of the labeller's steps for a given ground plane (which it
+/// orients as the labeller does): one pixel at a time, the stencil's rules as branches, the
+/// neighbours looked up by (r, c). It shares with the library only the formulas of the projection,
+/// the slope risk and the elevation risk, each evaluated in the same element type, so the
+/// labeller's baseline copy, compiled for the same instruction set as this test, must give
+/// exactly its labels.
+template <class T, class Projection>
+struct reference_labels
+{
+    image<T> slope, elevation, valid;
+    std::vector<T> x, y, z, d;  ///< the points and the normalised inverse depth (0 where invalid)
+    double median = 0;
+    std::int64_t valid_pixels = 0;
+
+    reference_labels(const image<T>& input, depth_kind kind, const Projection& projection, scale_rule scale,
+                     const central_differences& stencil, const ground_plane& fitted, double beta)
+        : slope(input.rows, input.cols), elevation(input.rows, input.cols), valid(input.rows, input.cols)
+    {
+        const std::int64_t rows = input.rows, cols = input.cols;
+        const auto n = static_cast<std::size_t>(rows * cols);
+        x.assign(n, 0), y.assign(n, 0), z.assign(n, 0), d.assign(n, 0);
+        std::vector<T> valid_d;
+        for (std::size_t i = 0; i < n; ++i) {
+            const T v = input.values[i];
+            const T inverse = kind == depth_kind::depth ? T(1) / v : v;
+            if (std::isfinite(v) && v > 0 && std::isfinite(inverse)) {
+                d[i] = inverse;
+                valid_d.push_back(inverse);
+            }
+        }
+        std::sort(valid_d.begin(), valid_d.end());
+        median = static_cast<double>(valid_d[(valid_d.size() - 1) / 2]);
+        const T k = scale == scale_rule::median ? static_cast<T>(1.0 / median) : T(1);
+        const T ratio = static_cast<T>(scale == scale_rule::median ? 1.0 : 1.0 / median);
+        const auto point = projection.bind(rows, cols);
+        for (std::int64_t r = 0; r < rows; ++r)
+            for (std::int64_t c = 0; c < cols; ++c) {
+                const auto i = static_cast<std::size_t>(r * cols + c);
+                const T di = d[i] * k;
+                d[i] = 0;
+                if (!(di > 0))
+                    continue;
+                const vec3 p = point(static_cast<double>(r), static_cast<double>(c), static_cast<double>(di));
+                const T pi[] = {static_cast<T>(p.x), static_cast<T>(p.y), static_cast<T>(p.z)};
+                if (std::isfinite(pi[0]) && std::isfinite(pi[1]) && std::isfinite(pi[2]))
+                    d[i] = di, x[i] = pi[0], y[i] = pi[1], z[i] = pi[2];
+            }
+        const ground_plane plane = projection.orient(fitted);
+        const basic_vec3<T> g = vec3_cast<T>(plane.normal);
+        const auto at = [&](std::int64_t r, std::int64_t c) -> std::optional<basic_vec3<T>> {
+            const auto i = static_cast<std::size_t>(r * cols + c);
+            if (r < 0 || r >= rows || c < 0 || c >= cols || d[i] == 0)
+                return std::nullopt;
+            return basic_vec3<T>{x[i], y[i], z[i]};
+        };
+        const T r2 = static_cast<T>(stencil.edge_ratio * stencil.edge_ratio);
+        const auto tangent = [&](const basic_vec3<T>& p0, std::optional<basic_vec3<T>> prev,
+                                 std::optional<basic_vec3<T>> next) -> basic_vec3<T> {
+            if (prev && next) {
+                const basic_vec3<T> forward = *next - p0, backward = p0 - *prev;
+                const T f2 = squared_norm(forward), b2 = squared_norm(backward);
+                if (stencil.at_edges == occlusion::keep || (f2 <= r2 * b2 && b2 <= r2 * f2))
+                    return forward + backward;  // central
+                if (stencil.at_edges == occlusion::invalid)
+                    return {};
+                return f2 > b2 ? backward : forward;  // the shorter side: the pixel's own surface
+            }
+            if (stencil.at_border == border::invalid || (!prev && !next))
+                return {};
+            return next ? *next - p0 : p0 - *prev;
+        };
+        for (std::int64_t r = 0; r < rows; ++r)
+            for (std::int64_t c = 0; c < cols; ++c) {
+                const auto p0 = at(r, c);
+                if (!p0)
+                    continue;
+                const basic_vec3<T> normal =
+                    cross(tangent(*p0, at(r, c - 1), at(r, c + 1)), tangent(*p0, at(r - 1, c), at(r + 1, c)));
+                if (!(squared_norm(normal) > 0))
+                    continue;
+                const auto i = static_cast<std::size_t>(r * cols + c);
+                slope.values[i] = slope_risk(normal, g, d[i] * ratio);
+                elevation.values[i] = elevation_risk(dot(*p0, g) - static_cast<T>(plane.offset), static_cast<T>(beta));
+                valid.values[i] = 1;
+                ++valid_pixels;
+            }
+    }
+};
+
+/// The plane the fit policy gives over the reference's valid points that `selected` keeps,
+/// oriented by `projection`.
+template <class T, class Projection, class PlaneFit, class Selected>
+ground_plane reference_plane(const reference_labels<T, Projection>& ref, const Projection& projection,
+                             const PlaneFit& fit, Selected selected)
+{
+    std::vector<T> sel(ref.d.size());
+    for (std::size_t i = 0; i < sel.size(); ++i)
+        sel[i] = ref.d[i] > 0 && selected(i) ? T(1) : T(0);
+    const auto plane =
+        fit(point_set<T>{ref.x.data(), ref.y.data(), ref.z.data(), sel.data(), static_cast<std::int64_t>(sel.size())});
+    REQUIRE(plane);
+    return projection.orient(*plane);
+}
+
+/// The first pixel where two maps differ by more than `tolerance`, as "(r, c): a vs b", or "".
+template <class T>
+std::string first_difference(const image<T>& a, const image<T>& b, double tolerance = 0)
+{
+    std::ostringstream out;
+    out.precision(std::numeric_limits<T>::max_digits10);
+    for (std::int64_t i = 0; i < a.rows * a.cols; ++i)
+        if (!(std::abs(a.values[static_cast<std::size_t>(i)] - b.values[static_cast<std::size_t>(i)]) <= tolerance)) {
+            out << "(" << i / a.cols << ", " << i % a.cols << "): " << a.values[static_cast<std::size_t>(i)] << " vs "
+                << b.values[static_cast<std::size_t>(i)];
+            break;
+        }
+    return out.str();
+}
+
+/// `labels` equal `ref`: the risks to `tolerance`, everything else exactly.
+template <class T, class Result, class Projection>
+void check_equal(const Result& labels, const reference_labels<T, Projection>& ref, double tolerance)
+{
+    CHECK(first_difference(labels.slope, ref.slope, tolerance) == "");
+    CHECK(first_difference(labels.elevation, ref.elevation, tolerance) == "");
+    CHECK(first_difference(labels.valid, ref.valid) == "");
+    CHECK(labels.valid_pixels == ref.valid_pixels);
+    CHECK(labels.median_inverse_depth == ref.median);
 }
 
 }  // namespace
@@ -334,6 +466,132 @@ TEMPLATE_TEST_CASE("rescaling the input does not change the output", "[geometry]
             CHECK(largest_risk_difference(scaled, reference) < (std::is_same_v<TestType, float> ? 1e-4 : 1e-9));
             CHECK(scaled.valid.values == reference.valid.values);
         }
+    }
+}
+
+namespace {
+
+template <class T>
+void check_same_plane(const ground_plane& a, const ground_plane& b)
+{
+    CHECK(a.normal.x == b.normal.x);
+    CHECK(a.normal.y == b.normal.y);
+    CHECK(a.normal.z == b.normal.z);
+    CHECK(a.offset == b.offset);
+    CHECK(a.support == b.support);
+}
+
+/// Runs `labeler` on `input` for both depth kinds, every stencil rule, both scale rules and every
+/// instruction-set copy, and checks the labels against `reference_labels`; `plane(ref, labels)` is
+/// the ground plane the reference uses (it may also check the labeller's). The baseline copy must
+/// agree exactly; the AVX2 and AVX-512 copies to the rounding of the multiply-adds that GCC
+/// contracts into FMA there (as in "every instruction-set copy of the per-pixel loops ...").
+template <class T, class Labeler, class Plane>
+void check_against_reference(Labeler labeler, const image<T>& input, const image<std::uint8_t>& mask, Plane plane)
+{
+    for (const auto kind : {depth_kind::depth, depth_kind::inverse_depth})
+        for (const auto at_border : {border::one_sided, border::invalid})
+            for (const auto at_edges : {occlusion::keep, occlusion::one_sided, occlusion::invalid})
+                for (const auto scale : {scale_rule::median, scale_rule::none})
+                    for (const auto level : {vita::isa::level::baseline, vita::isa::level::avx2, vita::isa::level::avx512}) {
+                        const vita::isa::scoped_limit limit{level};
+                        labeler.input = kind;
+                        labeler.stencil = {at_border, at_edges, at_edges == occlusion::keep ? 2.0 : 1.3};
+                        labeler.scale = scale;
+                        labeler.beta = scale == scale_rule::median ? 3.0 : 1.7;
+                        INFO(to_string(kind) << ", border " << int(at_border) << ", edges " << int(at_edges) << ", scale "
+                                             << int(scale) << ", " << vita::isa::to_string(vita::isa::active()));
+                        const auto labels = labeler(input.view(), mask.view());
+                        // the reference's points do not depend on the plane: build it once to get them
+                        const reference_labels<T, decltype(labeler.projection)> points(
+                            input, kind, labeler.projection, scale, labeler.stencil, labels.plane, labeler.beta);
+                        const ground_plane ground = plane(points, labels);
+                        check_same_plane<T>(labels.plane, ground);
+                        const double tolerance = level == vita::isa::level::baseline ? 0.0
+                                                 : std::is_same_v<T, float>         ? 1e-5
+                                                                                    : 1e-12;
+                        check_equal(labels,
+                                    reference_labels<T, decltype(labeler.projection)>(
+                                        input, kind, labeler.projection, scale, labeler.stencil, ground, labeler.beta),
+                                    tolerance);
+                    }
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("the labels equal a scalar reference of the steps on a scene with holes, with the fitted plane",
+                   "[geometry][pseudo_labels][reference]", float, double)
+{
+    using T = TestType;
+    vita::test::scene s;
+    s.has_ramp = true;
+    s.boxes.push_back({});
+    auto scene = vita::test::render(s);
+    const std::int64_t rows = scene.depth.rows, cols = scene.depth.cols;
+    const double holes[] = {nan_v, 0.0, -1.0, std::numeric_limits<double>::infinity()};
+    for (std::int64_t k = 0; k < 24; ++k)  // scattered, and on the border columns and rows
+        scene.depth(40 + 2 * k, (k * 37) % cols) = holes[k % 4];
+    scene.depth(50, 0) = scene.depth(51, cols - 1) = scene.depth(rows - 1, 5) = scene.depth(rows - 1, cols - 1) = 0;
+    const image<T> depth = vita::test::as_kind<T>(scene.depth, false);
+    const auto ground = scene.mask(surface::ground);
+    SECTION("pseudo-3D points in unit and pixel coordinates, least squares")
+    {
+        for (const auto uv : {coordinates::unit, coordinates::pixel}) {
+            paper_pseudo_labeler labeler;
+            labeler.projection.uv = uv;
+            check_against_reference<T>(labeler, depth, ground, [&](const auto& ref, const auto&) {
+                return reference_plane(ref, labeler.projection, least_squares{},
+                                       [&](std::size_t i) { return ground.values[i] != 0; });
+            });
+        }
+    }
+    SECTION("pinhole points, least squares")
+    {
+        metric_pseudo_labeler labeler;
+        labeler.projection = {s.cam.f, s.cam.f, s.cam.cx, s.cam.cy};
+        check_against_reference<T>(labeler, depth, ground, [&](const auto& ref, const auto&) {
+            return reference_plane(ref, labeler.projection, least_squares{},
+                                   [&](std::size_t i) { return ground.values[i] != 0; });
+        });
+    }
+    SECTION("an empty mask and the fallback region")
+    {
+        paper_pseudo_labeler labeler;
+        labeler.fallback = prior_region{0.3, 0.6};
+        const image<std::uint8_t> empty(rows, cols, 0);
+        check_against_reference<T>(labeler, depth, empty, [&](const auto& ref, const auto& labels) {
+            CHECK(labels.used_fallback);
+            return reference_plane(ref, labeler.projection, least_squares{}, [&](std::size_t i) {
+                const auto r = static_cast<std::int64_t>(i) / cols, c = static_cast<std::int64_t>(i) % cols;
+                return labeler.fallback->contains(r, c, rows, cols);
+            });
+        });
+    }
+}
+
+TEMPLATE_TEST_CASE("the labels equal a scalar reference of the steps on images of 1 to 40 rows and columns",
+                   "[geometry][pseudo_labels][reference]", float, double)
+{
+    using T = TestType;
+    const ground_plane tilted{(1 / std::sqrt(1.05)) * vec3{0.1, -0.2, 1}, 0.7, 0};
+    const std::pair<std::int64_t, std::int64_t> sizes[] = {{1, 1}, {1, 4}, {4, 1}, {2, 2},  {2, 5},
+                                                           {5, 2}, {3, 3}, {5, 7}, {3, 40}, {40, 3}};
+    unsigned salt = 0;
+    for (const auto& [rows, cols] : sizes) {
+        INFO(rows << " x " << cols);
+        image<T> depth(rows, cols);
+        depth.values = vita::test::uniform<T>(static_cast<std::size_t>(rows * cols), 0.5, 2.0, ++salt);
+        if (rows * cols > 4)
+            depth(rows / 2, cols / 2) = 0;  // a hole
+        const image<std::uint8_t> mask(rows, cols, 1);
+        const auto given = [&](const auto&, const auto&) { return tilted; };
+        pseudo_labeler<pseudo_3d, fixed_plane> pseudo;
+        pseudo.plane_fit.plane = tilted;
+        check_against_reference<T>(pseudo, depth, mask, given);
+        pseudo_labeler<pinhole, fixed_plane> metric;
+        metric.projection = {10, 12, 1.5, 2.5};
+        metric.plane_fit.plane = tilted;
+        check_against_reference<T>(metric, depth, mask, [&](const auto&, const auto&) { return metric.projection.orient(tilted); });
     }
 }
 
