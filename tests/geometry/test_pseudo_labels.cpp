@@ -261,8 +261,15 @@ TEMPLATE_TEST_CASE("flat ground gets zero slope and elevation risk on every grou
 TEMPLATE_TEST_CASE("a ramp gets the slope risk that the pseudo-3D convention predicts in closed form",
                    "[geometry][pseudo_labels]", float, double)
 {
-    for (const double angle : {0.15, 0.3, 0.6}) {
-        const auto s = ramp_scene(angle);
+    // The last case is a wall 5 m ahead, 89° steep: its pseudo-3D normal points away from the
+    // ground's (n·n_gnd < 0, checked below), so there the absolute value in g_slope matters.
+    const struct
+    {
+        double start, angle;
+    } ramps[] = {{6.0, 0.15}, {6.0, 0.3}, {6.0, 0.6}, {5.0, 1.55}};
+    for (const auto [start, angle] : ramps) {
+        auto s = ramp_scene(angle);
+        s.slope.start = start;
         const auto scene = vita::test::render(s);
         const double m = sorted_lower_median_inverse_depth(scene);
         const double step = 1.0 / static_cast<double>(std::max(s.cam.rows, s.cam.cols));
@@ -274,9 +281,12 @@ TEMPLATE_TEST_CASE("a ramp gets the slope risk that the pseudo-3D convention pre
         };
         const auto ground = vita::test::to_camera(s.cam, {0, 1, 0}, 0);
         const auto ramp = vita::test::to_camera(s.cam, s.slope.normal(), s.slope.offset());
-        const double cosine = std::abs(dot(pseudo_normal(ground), pseudo_normal(ramp)));
+        const double signed_cosine = dot(pseudo_normal(ground), pseudo_normal(ramp));
+        if (angle > 1.5)
+            CHECK(signed_cosine < -0.05);
+        const double cosine = std::abs(signed_cosine);
         for (const bool inverse : {false, true}) {
-            INFO("angle " << angle << (inverse ? ", inverse depth" : ", depth"));
+            INFO("start " << start << ", angle " << angle << (inverse ? ", inverse depth" : ", depth"));
             const auto labels = run<TestType>(scene, inverse);
             double worst = 0;
             std::int64_t checked = 0;
