@@ -10,6 +10,7 @@
 #include <vita/geometry/plane_fit.hpp>
 #include <vita/geometry/symmetric_eigen.hpp>
 
+#include "support/isa.hpp"
 #include "support/random.hpp"
 
 using namespace vita::geometry;
@@ -120,8 +121,9 @@ TEMPLATE_TEST_CASE("a point set is fitted as its visitor is, in every instructio
     CHECK(points.count() == size - (size + 4) / 5);
     const auto by_visits = least_squares{}([&](const auto& visit) { points(visit); });
     REQUIRE(by_visits);
-    for (const auto level : {vita::isa::level::baseline, vita::isa::level::avx2, vita::isa::level::avx512}) {
+    for (const auto level : vita::test::isa_copies("least_squares over a point_set")) {
         const vita::isa::scoped_limit limit{level};
+        vita::test::ran("least_squares over a point_set");
         INFO(vita::isa::to_string(vita::isa::active()));
         const auto plane = least_squares{}(points);
         REQUIRE(plane);

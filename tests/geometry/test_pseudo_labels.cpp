@@ -14,6 +14,7 @@
 #include <vita/geometry/pseudo_labels.hpp>
 
 #include "scene.hpp"
+#include "support/isa.hpp"
 #include "support/random.hpp"
 
 using namespace vita::geometry;
@@ -503,8 +504,9 @@ void check_against_reference(Labeler labeler, const image<T>& input, const image
         for (const auto at_border : {border::one_sided, border::invalid})
             for (const auto at_edges : {occlusion::keep, occlusion::one_sided, occlusion::invalid})
                 for (const auto scale : {scale_rule::median, scale_rule::none})
-                    for (const auto level : {vita::isa::level::baseline, vita::isa::level::avx2, vita::isa::level::avx512}) {
+                    for (const auto level : vita::test::isa_copies("the pseudo-label pass against its reference")) {
                         const vita::isa::scoped_limit limit{level};
+                        vita::test::ran("the pseudo-label pass against its reference");
                         labeler.input = kind;
                         labeler.stencil = {at_border, at_edges, at_edges == occlusion::keep ? 2.0 : 1.3};
                         labeler.scale = scale;
@@ -617,8 +619,11 @@ TEMPLATE_TEST_CASE("every instruction-set copy of the per-pixel loops gives the 
             const vita::isa::scoped_limit baseline{vita::isa::level::baseline};
             return run<TestType>(paper_pseudo_labeler{}, scene, inverse, mask);
         }();
-        for (const auto level : {vita::isa::level::avx2, vita::isa::level::avx512}) {
+        for (const auto level : vita::test::isa_copies("the pseudo-label pass on the ramp")) {
+            if (level == vita::isa::level::baseline)
+                continue;  // the reference
             const vita::isa::scoped_limit limit{level};
+            vita::test::ran("the pseudo-label pass on the ramp");
             INFO((inverse ? "inverse depth, " : "depth, ") << vita::isa::to_string(vita::isa::active()));
             const auto labels = run<TestType>(paper_pseudo_labeler{}, scene, inverse, mask);
             // the copies differ only where a compiler contracts a multiply-add into one FMA

@@ -13,9 +13,10 @@
 /// compiled for the caller's instruction set whatever the inliner's budget in a large translation
 /// unit.
 ///
-/// Results: all copies evaluate the same C++ expressions; with `-ffp-contract=off` (ISO C++
-/// mode, which vita's build uses) they are bitwise equal for the element-wise arithmetic of
-/// vita's kernels, else they may differ in the last bits where a compiler contracts into FMA.
+/// Results: all copies evaluate the same C++ expressions. GCC contracts a·b + c into one FMA
+/// wherever the instruction set has it, also in ISO C++ mode (`-std=c++17`), and vita's build
+/// does not pass `-ffp-contract=off`: so the AVX2 and AVX-512 copies may differ from the
+/// baseline copy in the last bits.
 ///
 /// Controls:
 /// - `vita::isa::scoped_limit limit{vita::isa::level::baseline};` caps the level on this thread
