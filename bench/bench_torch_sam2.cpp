@@ -29,29 +29,20 @@
 #include <vita/nn/sam2/image_encoder.hpp>
 #include <vita/nn/sam2/sam2_image_model.hpp>
 
+#include "sam2_bplus_512.hpp"
+
 namespace {
 
 namespace sam2 = vita::nn::sam2;
 
-constexpr std::int64_t side = 512;
-
-sam2::Sam2ImageModel& bplus_model()
-{
-    static sam2::Sam2ImageModel model = [] {
-        torch::manual_seed(0);
-        sam2::Sam2ImageModel m(sam2::base_plus(sam2::model_version::sam2_1, side));
-        m->eval();
-        return m;
-    }();
-    return model;
-}
+constexpr std::int64_t side = vita::bench::sam2_side;
 
 void BM_vita_sam2_bplus_image_encoder_512(benchmark::State& state)
 {
     torch::set_num_threads(static_cast<int>(state.range(0)));
     // onednn:0 runs every Linear and conv through LibTorch's default CPU paths (BLAS), for comparison.
     at::globalContext().setUserEnabledMkldnn(state.range(1) != 0);
-    auto& model = bplus_model();
+    auto& model = vita::bench::sam2_bplus_512();
     const auto x = torch::randn({1, 3, side, side});
     c10::InferenceMode guard;
     benchmark::DoNotOptimize(model->image_encoder(x));  // warm-up (allocator, oneDNN primitives)
@@ -64,7 +55,7 @@ void BM_vita_sam2_bplus_image_encoder_512(benchmark::State& state)
 void BM_vita_sam2_bplus_decoder_512(benchmark::State& state)
 {
     torch::set_num_threads(static_cast<int>(state.range(0)));
-    auto& model = bplus_model();
+    auto& model = vita::bench::sam2_bplus_512();
     c10::InferenceMode guard;
     const auto features = model->encode_image(torch::randn({1, 3, side, side}));
     const sam2::Prompts click{torch::tensor({{{200.f, 300.f}}}), torch::tensor({{1}}), {}, {}};

@@ -16,23 +16,14 @@
 #include <vita/nn/vita_model/inference.hpp>
 #include <vita/nn/vita_model/vita_model.hpp>
 
+#include "sam2_bplus_512.hpp"
+
 namespace {
 
 namespace sam2 = vita::nn::sam2;
 namespace vn = vita::nn::vita_model;
 
-constexpr std::int64_t side = 512;
-
-sam2::Sam2ImageModel& sam2_model()
-{
-    static sam2::Sam2ImageModel model = [] {
-        torch::manual_seed(0);
-        sam2::Sam2ImageModel m(sam2::base_plus(sam2::model_version::sam2_1, side));
-        m->eval();
-        return m;
-    }();
-    return model;
-}
+constexpr std::int64_t side = vita::bench::sam2_side;
 
 vn::VitaModel& vita_model()
 {
@@ -48,7 +39,7 @@ vn::VitaModel& vita_model()
 void BM_sam2_bplus_encode_and_decode_512(benchmark::State& state)
 {
     torch::set_num_threads(static_cast<int>(state.range(0)));
-    auto& model = sam2_model();
+    auto& model = vita::bench::sam2_bplus_512();
     const auto x = torch::randn({1, 3, side, side});
     const sam2::Prompts click{torch::tensor({{{256.f, 256.f}}}), torch::tensor({{1}}), {}, {}};
     c10::InferenceMode guard;
