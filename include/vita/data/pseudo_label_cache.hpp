@@ -137,15 +137,23 @@ public:
         }
         auto wanted = settings(kind);
         wanted.erase("vita_version");
-        const auto flat_wanted = wanted.flatten(), flat_stored = stored.flatten();
-        for (const auto& [key, value] : flat_wanted.items()) {
-            const auto it = flat_stored.find(key);
-            const std::string seen = it == flat_stored.end() ? "no value" : it->dump();
-            if (it == flat_stored.end() || *it != value)
-                throw argument_error("the pseudo-label cache '" + dir_.string() + "' was computed with setting '" + key.substr(1) +
-                                     "' = " + seen + " but " + value.dump() +
-                                     " is asked for; use another cache folder or delete this one");
-        }
+        auto flat_stored = stored.flatten();
+        flat_stored.erase("/vita_version");
+        const auto flat_wanted = wanted.flatten();
+        const auto differ = [&](const std::string& key, const std::string& seen, const std::string& asked) {
+            throw argument_error("the pseudo-label cache '" + dir_.string() + "' was computed with setting '" + key.substr(1) +
+                                 "' = " + seen + " but " + asked + " is asked for; use another cache folder or delete this one");
+        };
+        // a value that differs first (the clearest message), then a setting only one side has
+        for (const auto& [key, value] : flat_wanted.items())
+            if (flat_stored.contains(key) && flat_stored[key] != value)
+                differ(key, flat_stored[key].dump(), value.dump());
+        for (const auto& [key, value] : flat_wanted.items())
+            if (!flat_stored.contains(key))
+                differ(key, "no value", value.dump());
+        for (const auto& [key, value] : flat_stored.items())
+            if (!flat_wanted.contains(key))
+                differ(key, value.dump(), "no value");
     }
 
     /// The three files of sample `id`: slope, elevation, valid.
