@@ -100,6 +100,8 @@ endif()
 if(VITA_INSTALL)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY include/vita DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  # Class remaps by name (vita/data/class_remap.hpp), e.g. the paper's GOOSE remap.
+  install(DIRECTORY data/remaps DESTINATION ${CMAKE_INSTALL_DATADIR}/vita)
   install(TARGETS ${VITA_EXPORTED_TARGETS} EXPORT vitaTargets)
   install(EXPORT vitaTargets NAMESPACE vita:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vita)
   configure_package_config_file(cmake/vitaConfig.cmake.in

@@ -9,6 +9,8 @@
 ///                                                     vita::geometry::depth_kind::inverse_depth);
 /// @endcode
 
+#include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -21,16 +23,23 @@
 
 namespace vita::data {
 
+/// Reads the raw label of a file (1-channel 8/16-bit) for a `label_encoding`; throws
+/// `argument_error` naming the file.
+using raw_label_reader = std::function<::cv::Mat(const std::filesystem::path&)>;
+
 /// A dataset over a list of `sample_files`.
 class file_dataset : public dataset
 {
 public:
     /// `depth_kind`: what the depth files hold, none when there are none (a sample with a depth
     /// file then is an `argument_error`). `depth_scale` (> 0): the factor of 16-bit PNG depth.
+    /// `read_label`: how a label file becomes raw label values (default `read_raw_label`; ORFD's
+    /// colour masks need their own).
     file_dataset(std::string name, std::vector<sample_files> files, label_encoding encoding,
-                 std::optional<geometry::depth_kind> depth_kind, double depth_scale = 1.0)
+                 std::optional<geometry::depth_kind> depth_kind, double depth_scale = 1.0,
+                 raw_label_reader read_label = read_raw_label)
         : name_(std::move(name)), files_(std::move(files)), encoding_(std::move(encoding)), depth_kind_(depth_kind),
-          depth_scale_(depth_scale)
+          depth_scale_(depth_scale), read_label_(std::move(read_label))
     {
         if (!(depth_scale_ > 0))
             throw argument_error("argument 'depth_scale' of dataset '" + name_ + "' is " + std::to_string(depth_scale_) +
@@ -48,6 +57,8 @@ public:
     std::optional<geometry::depth_kind> depth_kind() const override { return depth_kind_; }
     /// The encoding of the raw labels.
     const label_encoding& encoding() const { return encoding_; }
+    /// The raw label values of sample `i` (before the encoding), e.g. for class statistics.
+    ::cv::Mat raw_label(std::size_t i) const { return read_label_(files_.at(i).label); }
 
     sample load(std::size_t i) const override
     {
@@ -55,7 +66,7 @@ public:
         sample s;
         s.id = f.id;
         s.image = read_rgb(f.image);
-        s.label = encoding_.apply(read_raw_label(f.label), f.label.string());
+        s.label = encoding_.apply(read_label_(f.label), f.label.string());
         check_size(s.label, f.label, s.image, f.image);
         if (!f.depth.empty()) {
             s.depth = read_depth(f.depth, depth_scale_);
@@ -79,6 +90,7 @@ private:
     label_encoding encoding_;
     std::optional<geometry::depth_kind> depth_kind_;
     double depth_scale_;
+    raw_label_reader read_label_;
 };
 
 }  // namespace vita::data

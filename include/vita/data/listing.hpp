@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <vita/core/error.hpp>
+#include <vita/data/dataset.hpp>
 
 namespace vita::data {
 
@@ -82,6 +83,44 @@ inline void check_no_orphans(const std::vector<std::filesystem::path>& partners,
     for (const auto& p : partners)
         if (std::find(stems.begin(), stems.end(), p.stem().string()) == stems.end())
             throw argument_error(std::string("the ") + what + " '" + p.string() + "' has no image of the same name");
+}
+
+/// The samples of a nested tree: every image under `images` (recursively, in path order) for
+/// which `label_name(image file name)` gives a label file name (empty: not a sample image) is
+/// paired with `labels / <the image's sub-folder> / <label name>`. Ids are `id_prefix` + the
+/// image's path below `images` without extension. Throws `argument_error` when `images` is not a
+/// folder or a label is missing (naming the image and the expected label).
+template <class LabelName>
+std::vector<sample_files> pair_tree(const std::filesystem::path& images, const std::filesystem::path& labels,
+                                    const std::string& id_prefix, LabelName label_name)
+{
+    if (!std::filesystem::is_directory(images))
+        throw argument_error("the images folder '" + images.string() + "' does not exist");
+    std::vector<std::filesystem::path> found;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(images))
+        if (e.is_regular_file() && is_image_file(e.path()))
+            found.push_back(e.path());
+    std::sort(found.begin(), found.end());
+    std::vector<sample_files> out;
+    for (const auto& image : found) {
+        const std::string name = label_name(image.filename().string());
+        if (name.empty())
+            continue;
+        const auto rel = std::filesystem::relative(image, images);
+        const auto label = labels / rel.parent_path() / name;
+        if (!std::filesystem::is_regular_file(label))
+            throw argument_error("'" + image.string() + "' has no label partner: expected " + label.string());
+        out.push_back({id_prefix + (rel.parent_path() / image.stem()).generic_string(), image, label, {}});
+    }
+    return out;
+}
+
+/// `name` without `suffix` when it ends with it, else empty.
+inline std::string strip_suffix(const std::string& name, const std::string& suffix)
+{
+    if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+        return {};
+    return name.substr(0, name.size() - suffix.size());
 }
 
 }  // namespace vita::data
