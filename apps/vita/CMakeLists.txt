@@ -46,7 +46,7 @@ if(VITA_BUILD_TESTS)
   set(_cli $<TARGET_FILE:vita_cli>)
   set(_work ${CMAKE_CURRENT_BINARY_DIR}/cli-test)
   add_test(NAME "cli: every subcommand has --help"
-    COMMAND bash -c "set -e; ${_cli} --help; for c in pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2> $<$<BOOL:${VITA_HAS_TORCH}>:model> $<$<BOOL:${VITA_HAS_TORCH}>:infer>; do ${_cli} $c --help > /dev/null; done")
+    COMMAND bash -c "set -e; ${_cli} --help; for c in pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2> $<$<BOOL:${VITA_HAS_TORCH}>:model> $<$<BOOL:${VITA_HAS_TORCH}>:infer> $<$<BOOL:${VITA_HAS_TORCH}>:train> $<$<BOOL:${VITA_HAS_TORCH}>:eval>; do ${_cli} $c --help > /dev/null; done")
   add_test(NAME "cli: usage errors exit with status 2 and one line on stderr"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/usage_errors.sh ${_cli} ${_work}-usage
             $<BOOL:${VITA_HAS_TORCH}> $<BOOL:${_vita_cli_yaml}>)
@@ -56,4 +56,10 @@ if(VITA_BUILD_TESTS)
     COMMAND bash -c "set -e; d=${_work}/synth/train; ${_cli} pseudo-labels --depth $d/depth --labels $d/labels --class-map ${_work}/synth/classes.json --depth-kind inverse_depth --images $d/images --out ${_work}/pl --preview; n=$(ls ${_work}/pl | grep -c slope); test $n -gt 0; ${_cli} pseudo-labels --depth $d/depth --labels $d/labels --class-map ${_work}/synth/classes.json --depth-kind inverse_depth --out ${_work}/pl 2>&1 | tee ${_work}/second.log; grep -q ': 0 labelled' ${_work}/second.log")
   set_tests_properties("cli: pseudo-labels labels the synthetic training split, resumably" PROPERTIES
     DEPENDS "cli: synth renders and evaluates a small dataset")
+  if(VITA_HAS_TORCH)
+    add_test(NAME "cli: train and eval end to end, resume after a stop and after SIGKILL, broken data named"
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/train_eval.sh ${_cli} ${_work}-train)
+    set_tests_properties("cli: train and eval end to end, resume after a stop and after SIGKILL, broken data named"
+      PROPERTIES TIMEOUT 900 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+  endif()
 endif()

@@ -2,8 +2,8 @@
 //   vita model info --config C [--image-size S] [--json] [--list]
 //   vita model init --config C [--image-size S] [--init sam2.pt] --out M.pt
 // C is a built-in preset (a1-genie ... a5-vita, and the -cpu twins) or a YAML file of the keys
-// of <vita/nn/vita_model/config.hpp> (examples/ablations/*.yaml); YAML maps and lists are read as
-// dotted keys (perspectives: [{focal_alpha: 0.2, ...}] → perspectives.0.focal_alpha).
+// of <vita/nn/vita_model/config.hpp> (examples/ablations/*.yaml), possibly several layered
+// (config_file.hpp).
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -17,10 +17,6 @@
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
-#ifdef VITA_APP_WITH_YAML
-#include <yaml-cpp/yaml.h>
-#endif
-
 #include <vita/core/error.hpp>
 #include <vita/nn/vita_model/checkpoint.hpp>
 #include <vita/nn/vita_model/config.hpp>
@@ -28,6 +24,7 @@
 #include <vita/nn/vita_model/vita_model.hpp>
 #include <vita/nn/checkpoint/load.hpp>
 
+#include "config_file.hpp"
 #include "registry.hpp"
 
 namespace vita::app {
@@ -35,57 +32,9 @@ namespace {
 
 namespace vn = nn::vita_model;
 
-#ifdef VITA_APP_WITH_YAML
-/// The YAML document as flat key/value pairs (maps joined with '.', list items by index).
-void flatten(const YAML::Node& node, const std::string& prefix, const std::string& path,
-             std::vector<std::pair<std::string, std::string>>& out)
-{
-    if (node.IsMap()) {
-        for (const auto& item : node)
-            flatten(item.second, prefix.empty() ? item.first.as<std::string>() : prefix + "." + item.first.as<std::string>(),
-                    path, out);
-    } else if (node.IsSequence()) {
-        for (std::size_t i = 0; i < node.size(); ++i)
-            flatten(node[i], prefix + "." + std::to_string(i), path, out);
-    } else if (node.IsScalar()) {
-        out.emplace_back(prefix, node.as<std::string>());
-    } else {
-        throw argument_error("config '" + path + "': key '" + prefix + "' has no value");
-    }
-}
-#endif
-
-/// A preset by name, or a YAML configuration file.
-vn::VitaConfig read_config(const std::string& name_or_path)
-{
-    if (auto preset = vn::find_preset(name_or_path))
-        return *preset;
-    if (!std::filesystem::exists(name_or_path))
-        return vn::preset(name_or_path);  // throws, listing the presets
-#ifdef VITA_APP_WITH_YAML
-    YAML::Node root;
-    try {
-        root = YAML::LoadFile(name_or_path);
-    } catch (const YAML::Exception& e) {
-        throw io_error("config '" + name_or_path + "' is not valid YAML: " + e.what());
-    }
-    if (!root.IsMap())
-        throw argument_error("config '" + name_or_path + "' must be a YAML map of configuration keys");
-    std::vector<std::pair<std::string, std::string>> kv;
-    flatten(root, "", name_or_path, kv);
-    auto c = vn::config_from_key_values(kv, "config '" + name_or_path + "'");
-    if (c.name.empty() || !root["name"])
-        c.name = std::filesystem::path(name_or_path).stem().string();
-    return c;
-#else
-    throw argument_error("config '" + name_or_path + "' is a file, but this vita was built without yaml-cpp; "
-                         "name a preset instead");
-#endif
-}
-
 struct model_run
 {
-    std::string config;
+    std::vector<std::string> config;
     std::int64_t image_size = 0;  // 0: the configuration's
     bool json = false;
     bool list = false;
@@ -95,7 +44,7 @@ struct model_run
 
 vn::VitaConfig resolve(const model_run& run)
 {
-    auto c = read_config(run.config);
+    auto c = read_vita_config(run.config);
     if (run.image_size > 0) {
         c.model.image_size(run.image_size);
         c.validate("--image-size");
@@ -186,7 +135,7 @@ void add_config_options(CLI::App& cmd, model_run& run)
 {
     cmd.add_option("--config", run.config,
                    "a preset (a1-genie, a2-su, a3-gd, a4-su-gd, a5-vita, each also with -cpu) or a YAML file "
-                   "(examples/ablations/)");
+                   "(examples/ablations/); repeat it to layer files over a preset, later keys winning");
     cmd.add_option("--image-size", run.image_size, "network input side S, a multiple of 32 (default: the configuration's)")
         ->check(CLI::PositiveNumber);
 }

@@ -20,65 +20,19 @@
 #include <vita/pipeline/postprocess.hpp>
 #include <vita/loss/pdt.hpp>
 
+#include "micro_vita.hpp"
 #include "test_checkpoint_support.hpp"
 
 namespace vn = vita::nn::vita_model;
 namespace s2 = vita::nn::sam2;
 using Catch::Matchers::Contains;
 
-namespace {
-
-/// A trunk small enough for unit tests (4 stages, 5 blocks, width 8), as the SAM2 checkpoint tests use.
-s2::HieraOptions micro_trunk()
-{
-    return s2::HieraOptions()
-        .embed_dim(8)
-        .num_heads(1)
-        .stages({1, 1, 1, 2})
-        .global_att_blocks({4})
-        .window_spec({4, 2, 2, 1})
-        .window_pos_embed_bkg_spatial_size({4, 4});
-}
-
-constexpr std::int64_t micro_d = 32;
-
-s2::TwoWayTransformerOptions micro_transformer()
-{
-    return s2::TwoWayTransformerOptions{}.embedding_dim(micro_d).num_heads(2).mlp_dim(64);
-}
-
-/// ViTA on the micro trunk at 64 x 64, D = 32.
-vn::VitaModelOptions micro(std::int64_t ks = 3, std::int64_t kg = 2)
-{
-    return vn::VitaModelOptions(micro_trunk(), 64)
-        .hidden_dim(micro_d)
-        .transformer(micro_transformer())
-        .semantic_tokens(ks)
-        .geometric_tokens(kg)
-        .aux_depth(kg > 0)
-        .aux_depth_channels(8);
-}
-
-/// Copies every tensor of `from` into `to` (same keys).
-void copy_weights(const torch::nn::Module& from, torch::nn::Module& to)
-{
-    vita::nn::checkpoint::load_state_dict(to, vita::nn::checkpoint::state_dict_of(from));
-}
-
-/// Targets for a batch at `s` x `s`: labels with a band of ignored pixels, risks, depth with NaN holes.
-vn::VitaTargets random_targets(std::int64_t b, std::int64_t s)
-{
-    vn::VitaTargets t;
-    t.label = (torch::rand({b, s, s}) > 0.5).to(torch::kFloat32);
-    t.label.slice(1, 0, 4).fill_(255.0);
-    t.slope = torch::rand({b, s, s});
-    t.elev = torch::rand({b, s, s});
-    t.depth = torch::rand({b, s, s}) + 0.5;
-    t.depth.slice(2, 0, 3).fill_(std::nan(""));
-    return t;
-}
-
-}  // namespace
+using vita::test::micro;
+using vita::test::micro_d;
+using vita::test::micro_trunk;
+using vita::test::micro_transformer;
+using vita::test::copy_weights;
+using vita::test::random_targets;
 
 TEST_CASE("ViTA-B+ at 512: every preset's inference parameter count is the architecture's, a5-vita rounds to 73.20M",
           "[nn][vita]")

@@ -38,4 +38,12 @@ public:
     explicit io_error(const std::string& message) : std::runtime_error("vita: " + message) {}
 };
 
+/// A computation diverged: a training loss or gradient became NaN or Inf. The message names the
+/// step and the term.
+class numeric_error : public std::runtime_error
+{
+public:
+    explicit numeric_error(const std::string& message) : std::runtime_error("vita: " + message) {}
+};
+
 }  // namespace vita

@@ -109,9 +109,9 @@ inline Sam2InitReport init_from_sam2(VitaModelImpl& model, const checkpoint::sta
     return report;
 }
 
-/// Writes `model` and its configuration to `path` (see the file comment). Throws `vita::io_error`
-/// when the file cannot be written.
-inline void save_vita_model(const std::string& path, const VitaConfig& config, const torch::nn::Module& model)
+/// The contents of a ViTA model file (see the file comment), to write as they are or with more
+/// entries (a training checkpoint adds `train_state`).
+inline checkpoint::dict vita_model_contents(const VitaConfig& config, const torch::nn::Module& model)
 {
     checkpoint::dict weights;
     for (const auto& item : checkpoint::state_dict_of(model))
@@ -123,7 +123,14 @@ inline void save_vita_model(const std::string& path, const VitaConfig& config, c
     top.set("format", "vita-model/1");
     top.set("vita_config", std::move(cfg));
     top.set("model", std::move(weights));
-    checkpoint::write_checkpoint(path, std::move(top));
+    return top;
+}
+
+/// Writes `model` and its configuration to `path` (see the file comment). Throws `vita::io_error`
+/// when the file cannot be written.
+inline void save_vita_model(const std::string& path, const VitaConfig& config, const torch::nn::Module& model)
+{
+    checkpoint::write_checkpoint(path, vita_model_contents(config, model));
 }
 
 /// The configuration embedded in the ViTA model file `path`. Throws `vita::io_error` when the file

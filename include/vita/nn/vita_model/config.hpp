@@ -160,6 +160,15 @@ inline std::string format_double(double v)
     return {};
 }
 
+/// "1,2,7,2": a list of integers as the configuration writes it.
+inline std::string format_list(const std::vector<std::int64_t>& v)
+{
+    std::string s;
+    for (const auto x : v)
+        s += (s.empty() ? "" : ",") + std::to_string(x);
+    return s;
+}
+
 }  // namespace detail
 
 /// The configuration's name for an enum value (e.g. "conservative_product").
@@ -237,6 +246,17 @@ inline std::vector<std::pair<std::string, std::string>> to_key_values(const Vita
         {"name", c.name},
         {"encoder", detail::enum_to_string(c.encoder)},
         {"image_size", std::to_string(m.image_size())},
+        {"trunk.embed_dim", std::to_string(m.trunk().embed_dim())},
+        {"trunk.num_heads", std::to_string(m.trunk().num_heads())},
+        {"trunk.stages", detail::format_list(m.trunk().stages())},
+        {"trunk.global_att_blocks", detail::format_list(m.trunk().global_att_blocks())},
+        {"trunk.window_spec", detail::format_list(m.trunk().window_spec())},
+        {"trunk.pos_embed_size", detail::format_list({m.trunk().window_pos_embed_bkg_spatial_size()->at(0),
+                                                      m.trunk().window_pos_embed_bkg_spatial_size()->at(1)})},
+        {"hidden_dim", std::to_string(m.hidden_dim())},
+        {"cmt.depth", std::to_string(m.transformer().depth())},
+        {"cmt.num_heads", std::to_string(m.transformer().num_heads())},
+        {"cmt.mlp_dim", std::to_string(m.transformer().mlp_dim())},
         {"prompt_tokens", std::to_string(m.prompt_tokens())},
         {"semantic_tokens", std::to_string(m.semantic_tokens())},
         {"geometric_tokens", std::to_string(m.geometric_tokens())},
@@ -273,7 +293,12 @@ inline std::vector<std::pair<std::string, std::string>> to_key_values(const Vita
 /// Reads a configuration from flat key/value pairs (in order); `source` names them in errors
 /// (e.g. "config 'a5.yaml'"). Strict: an unknown key, a malformed or impossible value, or a
 /// repeated key throws `vita::argument_error` naming `source` and the key. `preset` (first, if
-/// present) starts from a preset; otherwise from a5-vita. `perspectives` takes a named set
+/// present) starts from a preset; otherwise from a5-vita. `encoder` (an official size) sets the
+/// whole trunk before the size keys refine it: `trunk.embed_dim`, `trunk.num_heads`, `trunk.stages`,
+/// `trunk.global_att_blocks`, `trunk.window_spec`, `trunk.pos_embed_size` (the background position
+/// embedding's h, w) (comma-separated integers), `hidden_dim` (D: neck,
+/// CMT and token width) and `cmt.depth`, `cmt.num_heads`, `cmt.mlp_dim` — for models smaller than
+/// SAM2-T (no SAM2 checkpoint fits them; they train from random initialisation). `perspectives` takes a named set
 /// (`pdt`, `sam2_mask`) or indexed fields `perspectives.<i>.<field>` with i = 0..n−1 (unset
 /// fields: the neutral perspective focal α 0.5, γ 2, α_FP = α_FN = 1, weights 1). The result is
 /// validated (`VitaConfig::validate`).
@@ -294,6 +319,15 @@ inline VitaConfig config_from_key_values(const std::vector<std::pair<std::string
             if (!p)
                 fail(key, value, "names no preset (see `vita model info --list`)");
             c = *p;
+        }
+    // The encoder size sets the whole trunk, so it is applied before the `trunk.*` keys refine it
+    // (whatever their order in the file).
+    for (const auto& [key, value] : kv)
+        if (key == "encoder") {
+            auto size = sam2::parse_model_size(value);
+            if (!size)
+                fail(key, value, "is not a SAM2 size (tiny, small, base_plus, large)");
+            c.set_encoder(*size);
         }
     const auto as_int = [&](const std::string& key, const std::string& v) {
         std::size_t used = 0;
@@ -318,6 +352,14 @@ inline VitaConfig config_from_key_values(const std::vector<std::pair<std::string
         if (used == 0 || used != v.size())
             fail(key, v, "is not a number");
         return x;
+    };
+    const auto as_list = [&](const std::string& key, const std::string& v) {
+        std::vector<std::int64_t> out;
+        std::string item;
+        std::istringstream in(v);
+        while (std::getline(in, item, ','))
+            out.push_back(as_int(key, item));
+        return out;
     };
     const auto as_bool = [&](const std::string& key, const std::string& v) {
         if (v == "true" || v == "1" || v == "yes" || v == "on")
@@ -346,12 +388,32 @@ inline VitaConfig config_from_key_values(const std::vector<std::pair<std::string
         } else if (key == "name") {
             c.name = v;
         } else if (key == "encoder") {
-            auto size = sam2::parse_model_size(v);
-            if (!size)
-                fail(key, v, "is not a SAM2 size (tiny, small, base_plus, large)");
-            c.set_encoder(*size);
         } else if (key == "image_size") {
             m.image_size(as_int(key, v));
+        } else if (key == "trunk.embed_dim") {
+            m.trunk().embed_dim(as_int(key, v));
+        } else if (key == "trunk.num_heads") {
+            m.trunk().num_heads(as_int(key, v));
+        } else if (key == "trunk.stages") {
+            m.trunk().stages(as_list(key, v));
+        } else if (key == "trunk.global_att_blocks") {
+            m.trunk().global_att_blocks(as_list(key, v));
+        } else if (key == "trunk.window_spec") {
+            m.trunk().window_spec(as_list(key, v));
+        } else if (key == "trunk.pos_embed_size") {
+            const auto hw = as_list(key, v);
+            if (hw.size() != 2)
+                fail(key, v, "must be two integers (height, width)");
+            m.trunk().window_pos_embed_bkg_spatial_size({hw[0], hw[1]});
+        } else if (key == "hidden_dim") {
+            m.hidden_dim(as_int(key, v));
+            m.transformer().embedding_dim(m.hidden_dim());
+        } else if (key == "cmt.depth") {
+            m.transformer().depth(as_int(key, v));
+        } else if (key == "cmt.num_heads") {
+            m.transformer().num_heads(as_int(key, v));
+        } else if (key == "cmt.mlp_dim") {
+            m.transformer().mlp_dim(as_int(key, v));
         } else if (key == "prompt_tokens") {
             m.prompt_tokens(as_int(key, v));
         } else if (key == "semantic_tokens") {

@@ -57,8 +57,11 @@ struct VitaLossTerms
 {
     torch::Tensor total;
     torch::Tensor semantic;   ///< L_sem
-    torch::Tensor geometric;  ///< L_geo (0 without geometric tokens)
+    torch::Tensor geometric;  ///< L_geo = λ_slope L_slope + λ_elev L_elev (0 without geometric tokens)
+    torch::Tensor slope;      ///< L_slope, unweighted (0 without geometric tokens)
+    torch::Tensor elev;       ///< L_elev, unweighted (0 without geometric tokens)
     torch::Tensor distill;    ///< L_distill (0 without the aux depth output)
+    torch::Tensor semantic_per_token;  ///< (K_s,) L_k averaged over the batch, detached: what each token's perspective costs
 };
 
 /// ViTA's loss (paper Eq. for L, Sec. III-C–III-E; defaults Sec. IV-B):
@@ -134,9 +137,13 @@ struct VitaLoss
         const auto m = upsample_logits(out.semantic_logits, h, w);
 
         VitaLossTerms terms;
-        terms.semantic = combine(semantic_loss().per_image(m, label, valid));
+        const auto per_hypothesis = semantic_loss().per_image(m, label, valid);
+        terms.semantic = combine(per_hypothesis);
+        terms.semantic_per_token = per_hypothesis.detach().mean(0);
         terms.geometric = torch::zeros({}, m.options());
         terms.distill = torch::zeros({}, m.options());
+        terms.slope = torch::zeros({}, m.options());
+        terms.elev = torch::zeros({}, m.options());
         if (out.geometric_logits.defined()) {
             check_arg(t.slope.defined() && t.elev.defined(), "slope",
                       "and 'elev' pseudo-labels are needed by a model with geometric tokens");
@@ -147,7 +154,9 @@ struct VitaLoss
                 auto [target, ok] = finite_target(g, t.geometry_valid);
                 return l1.per_image(risk.select(1, c), target, ok).mean();
             };
-            terms.geometric = lambda_slope * term(0, t.slope, "slope") + lambda_elev * term(1, t.elev, "elev");
+            terms.slope = term(0, t.slope, "slope");
+            terms.elev = term(1, t.elev, "elev");
+            terms.geometric = lambda_slope * terms.slope + lambda_elev * terms.elev;
         }
         if (out.aux_depth.defined()) {
             check_arg(t.depth.defined(), "depth", "(teacher depth) is needed by a model with the aux depth head in training");

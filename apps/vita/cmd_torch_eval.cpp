@@ -1,0 +1,238 @@
+// vita eval: the paper's evaluation protocol (Sec. IV-A) of a ViTA model file on data splits.
+//   vita eval --model RUN/best.pt --data DIR [--split S …] [--out REPORT] [--panels N] [--device …]
+// Per split (domain): micro IoU / precision / recall of T at τ = 0.5, the PR curve of T and its
+// AP, and the same for P alone (semantic only). REPORT (default: next to the model, eval/):
+// report.json, report.md (the layout of the paper's Tables II/III), pr_curves.png and Fig. 5-style
+// panels panels/<domain>_<id>.png (image, GT, P, C, R_slope, R_elev, T).
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <torch/torch.h>
+
+#include <vita/core/error.hpp>
+#include <vita/cv/colormap.hpp>
+#include <vita/cv/image_io.hpp>
+#include <vita/cv/panel.hpp>
+#include <vita/cv/plot.hpp>
+#include <vita/metrics/domain_evaluation.hpp>
+#include <vita/nn/vita_model/checkpoint.hpp>
+#include <vita/version.hpp>
+
+#include "registry.hpp"
+#include "training_data.hpp"
+
+namespace vita::app {
+namespace {
+
+namespace vn = nn::vita_model;
+using nlohmann::json;
+
+struct eval_run
+{
+    std::string model;
+    data_source data;
+    std::vector<std::string> splits;
+    std::string out;
+    std::size_t panels = 3;
+    std::size_t batch = 4;
+    std::string device = "cpu";
+    int threads = 0;
+    unsigned workers = 2;
+};
+
+json scores_json(const metrics::map_scores& m)
+{
+    return {{"iou", m.iou}, {"precision", m.precision}, {"recall", m.recall}, {"ap", m.ap}};
+}
+
+/// A map (1, H, W) in turbo, or the gray label (0 black, 1 white, ignore mid-gray).
+cv::raster<std::uint8_t> colour(const torch::Tensor& m)
+{
+    const auto f = m.to(torch::kFloat32).contiguous();
+    return cv::colorize(f.data_ptr<float>(), {f.size(-2), f.size(-1), 1}, 0.0, 1.0);
+}
+
+cv::raster<std::uint8_t> label_tile(const ::cv::Mat& label)
+{
+    cv::raster<std::uint8_t> r;
+    r.extent = {label.rows, label.cols, 1};
+    r.values.resize(static_cast<std::size_t>(label.total()));
+    for (int y = 0; y < label.rows; ++y)
+        for (int x = 0; x < label.cols; ++x) {
+            const auto v = label.at<std::uint8_t>(y, x);
+            r.values[static_cast<std::size_t>(y * label.cols + x)] = v == 1 ? 255 : v == 0 ? 0 : 128;
+        }
+    return r;
+}
+
+cv::raster<std::uint8_t> image_tile(const ::cv::Mat& rgb)
+{
+    cv::raster<std::uint8_t> r;
+    r.extent = {rgb.rows, rgb.cols, 3};
+    r.values.resize(static_cast<std::size_t>(rgb.total() * 3));
+    for (int y = 0; y < rgb.rows; ++y)
+        for (int x = 0; x < rgb.cols; ++x) {
+            const auto p = rgb.at<::cv::Vec3b>(y, x);
+            auto* o = &r.values[static_cast<std::size_t>((y * rgb.cols + x) * 3)];
+            o[0] = p[2], o[1] = p[1], o[2] = p[0];  // RGB sample → BGR tile
+        }
+    return r;
+}
+
+void evaluate(const eval_run& run)
+{
+    if (run.threads > 0)
+        at::set_num_threads(run.threads);
+    torch::Device device(torch::kCPU);
+    try {
+        device = torch::Device(run.device);
+    } catch (const std::exception&) {
+        throw CLI::ValidationError("--device", "'" + run.device + "' is not a device (cpu, cuda, cuda:0, …)");
+    }
+    if (device.is_cuda() && !torch::cuda::is_available())
+        throw argument_error("argument '--device' is '" + run.device + "' but this LibTorch sees no CUDA device");
+    auto [config, model] = vn::load_vita_model(run.model);
+    model->to(device);
+    const auto splits = run.splits.empty() ? test_splits(run.data) : run.splits;
+    if (splits.empty())
+        throw argument_error("argument '--data': '" + run.data.root.string() + "' has no test split (name one with --split)");
+    const std::filesystem::path out =
+        run.out.empty() ? std::filesystem::path(run.model).parent_path() / "eval" : std::filesystem::path(run.out);
+    std::filesystem::create_directories(out / "panels");
+
+    json report{{"vita_version", version_string}, {"model", run.model},  {"config", config.name},
+                {"data", run.data.root.string()}, {"threshold", 0.5},    {"domains", json::object()}};
+    std::vector<std::pair<std::string, metrics::domain_scores>> all;
+    cv::line_chart pr;
+    pr.title = "precision-recall: T per domain, then P alone";
+    pr.x_label = "recall";
+    pr.y_label = "precision";
+    pr.x_range = {0, 1};
+    pr.y_range = {0, 1};
+    std::vector<cv::chart_series> p_curves;
+    for (const auto& split : splits) {
+        const auto d = open_split(run.data, split, true);
+        data::validate(*d, false);
+        std::size_t kept = 0;
+        const auto s = evaluate_dataset(model, config, *d, device, run.batch, run.workers, true, run.panels,
+                                        [&](evaluated_image im) {
+            const auto& m = im.maps;
+            std::vector<cv::captioned> tiles = {{"image", image_tile(im.sample.image)},
+                                                {"GT", label_tile(im.sample.label)},
+                                                {"P", colour(m.probability)},
+                                                {"C", colour(m.confidence)}};
+            if (m.r_slope.defined()) {
+                tiles.push_back({"R_slope", colour(m.r_slope)});
+                tiles.push_back({"R_elev", colour(m.r_elev)});
+            }
+            tiles.push_back({"T", colour(m.traversability)});
+            auto name = im.sample.id;
+            std::replace(name.begin(), name.end(), '/', '_');
+            cv::write_image((out / "panels" / (split + "_" + name + ".png")).string(), cv::compose_panel(tiles, 256));
+            ++kept;
+        });
+        const auto& t = s.traversability;
+        std::printf("%-16s IoU %.4f  precision %.4f  recall %.4f  AP %.4f | P only: IoU %.4f  precision %.4f  "
+                    "recall %.4f  AP %.4f (%lld images)\n",
+                    split.c_str(), t.iou, t.precision, t.recall, t.ap, s.semantic.iou, s.semantic.precision,
+                    s.semantic.recall, s.semantic.ap, static_cast<long long>(s.images));
+        auto j = scores_json(t);
+        j["images"] = s.images;
+        j["semantic_only"] = scores_json(s.semantic);
+        j["counts"] = {{"tp", t.counts.tp}, {"fp", t.counts.fp}, {"fn", t.counts.fn}, {"tn", t.counts.tn}};
+        report["domains"][split] = j;
+        const auto curve = [&](const metrics::map_scores& m, const std::string& name) {
+            cv::chart_series c{name, {}, {}};
+            for (const auto& p : m.curve) {
+                c.x.push_back(p.recall);
+                c.y.push_back(p.precision);
+            }
+            return c;
+        };
+        pr.series.push_back(curve(t, "T " + split));
+        p_curves.push_back(curve(s.semantic, "P " + split));
+        all.emplace_back(split, s);
+    }
+    // The mean over the domains (macro over domains, each domain's values micro over its pixels).
+    const auto mean = [&](auto pick) {
+        double v = 0;
+        for (const auto& [n, s] : all)
+            v += pick(s);
+        return v / static_cast<double>(all.size());
+    };
+    json m{{"iou", mean([](const auto& s) { return s.traversability.iou; })},
+           {"precision", mean([](const auto& s) { return s.traversability.precision; })},
+           {"recall", mean([](const auto& s) { return s.traversability.recall; })},
+           {"ap", mean([](const auto& s) { return s.traversability.ap; })},
+           {"semantic_only",
+            {{"iou", mean([](const auto& s) { return s.semantic.iou; })},
+             {"precision", mean([](const auto& s) { return s.semantic.precision; })},
+             {"recall", mean([](const auto& s) { return s.semantic.recall; })},
+             {"ap", mean([](const auto& s) { return s.semantic.ap; })}}}};
+    report["mean"] = m;
+    std::ofstream(out / "report.json") << report.dump(2) << '\n';
+
+    std::ofstream md(out / "report.md");
+    md << "# " << config.name << " (" << run.model << ")\n\n"
+       << "T = fused score at τ = 0.5; P = semantic probability alone. Values in %.\n\n"
+       << "| domain | IoU | Prec. | Rec. | AP | IoU (P) | Prec. (P) | Rec. (P) | AP (P) | images |\n"
+       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    const auto pct = [](double v) {
+        char b[16];
+        std::snprintf(b, sizeof b, "%.2f", 100 * v);
+        return std::string(b);
+    };
+    for (const auto& [n, s] : all)
+        md << "| " << n << " | " << pct(s.traversability.iou) << " | " << pct(s.traversability.precision) << " | "
+           << pct(s.traversability.recall) << " | " << pct(s.traversability.ap) << " | " << pct(s.semantic.iou) << " | "
+           << pct(s.semantic.precision) << " | " << pct(s.semantic.recall) << " | " << pct(s.semantic.ap) << " | "
+           << s.images << " |\n";
+    md << "| **mean** | " << pct(m["iou"]) << " | " << pct(m["precision"]) << " | " << pct(m["recall"]) << " | "
+       << pct(m["ap"]) << " | " << pct(m["semantic_only"]["iou"]) << " | " << pct(m["semantic_only"]["precision"])
+       << " | " << pct(m["semantic_only"]["recall"]) << " | " << pct(m["semantic_only"]["ap"]) << " | |\n";
+    for (auto& c : p_curves)
+        pr.series.push_back(std::move(c));
+    cv::write_image((out / "pr_curves.png").string(), pr.render());
+    std::printf("%-16s IoU %.4f  precision %.4f  recall %.4f  AP %.4f\nvita eval: report in %s (report.json, report.md, "
+                "pr_curves.png, panels/)\n",
+                "mean", m["iou"].get<double>(), m["precision"].get<double>(), m["recall"].get<double>(),
+                m["ap"].get<double>(), out.string().c_str());
+}
+
+void add_eval(CLI::App& parent)
+{
+    auto run = std::make_shared<eval_run>();
+    auto* cmd = parent.add_subcommand("eval", "evaluate a ViTA model file: IoU/precision/recall at 0.5, PR curves and "
+                                              "AP per domain, for T and for P alone");
+    cmd->add_option("--model", run->model, "a ViTA model file or training checkpoint (RUN/best.pt)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--data", run->data.root, "the data folder (vita synth layout, or <split>/images,labels[,depth])")
+        ->required();
+    cmd->add_option("--split", run->splits, "splits to evaluate (default: every split but train and val)");
+    cmd->add_option("--out", run->out, "the report folder (default: <model folder>/eval)");
+    cmd->add_option("--label-encoding", run->data.label_encoding,
+                    "plain folders: label PNG values, 0-1, 0-255 or a class-map JSON file")
+        ->capture_default_str();
+    cmd->add_option("--panels", run->panels, "qualitative panels per domain")->capture_default_str();
+    cmd->add_option("--batch", run->batch, "images per forward pass")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--device", run->device, "cpu, cuda or cuda:<i>")->capture_default_str();
+    cmd->add_option("--threads", run->threads, "intra-op threads (0: LibTorch's default)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--workers", run->workers, "data loader threads")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->callback([run] { evaluate(*run); });
+}
+
+}  // namespace
+
+static const registrar reg{"eval", &add_eval};
+
+}  // namespace vita::app

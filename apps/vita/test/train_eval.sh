@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# End to end: `vita train` and `vita eval` on a tiny synthetic dataset with a micro model.
+#   train_eval.sh VITA WORK
+# 1. a run writes best.pt, last.pt, run.json, metrics.jsonl, loss_curves.png; `vita eval` writes a
+#    report whose values lie in [0, 1] for every test split;
+# 2. a run stopped by --max-steps and resumed ends with the same last.pt, byte for byte, as the
+#    uninterrupted run; so does a run killed with SIGKILL mid-epoch and resumed (one thread);
+# 3. broken data (a corrupt image, a label value outside the encoding) fails before training with
+#    the file named.
+set -euo pipefail
+vita=$1
+work=$2
+rm -rf "$work"
+mkdir -p "$work"
+"$vita" synth --out "$work/data" --scenes 14 --size 64 --seed 2 --split-fractions 0.5,0.15,0.15,0.2 --contact-sheet 0 >/dev/null
+cat > "$work/micro.yaml" <<'YAML'
+image_size: 64
+trunk: {embed_dim: 8, num_heads: 1, stages: [1, 1, 1, 2], global_att_blocks: [4], window_spec: [4, 2, 2, 1]}
+hidden_dim: 32
+cmt: {num_heads: 2, mlp_dim: 64}
+aux_depth_channels: 8
+train: {epochs: 2, batch_size: 2, log_every: 1, seed: 5, warmup_steps: 1, lr: {encoder: 1.0e-3, decoder: 1.0e-3, geometric: 1.0e-3}}
+YAML
+cat > "$work/kill.yaml" <<'YAML'
+train: {epochs: 12, checkpoint_every: 1}
+YAML
+# train DATA OUT [OPTIONS…]
+train() {
+  local data=$1 out=$2
+  shift 2
+  "$vita" train --config a5-vita-cpu --config "$work/micro.yaml" --data "$data" --out "$out" --threads 1 --workers 1 "$@"
+}
+
+train "$work/data" "$work/run" | tee "$work/train.log"
+for f in best.pt last.pt run.json metrics.jsonl loss_curves.png; do test -s "$work/run/$f"; done
+grep -q "validation after epoch 2" "$work/train.log"
+"$vita" eval --model "$work/run/best.pt" --data "$work/data" --out "$work/eval" --threads 1 --workers 1 --panels 1
+python3 - "$work/eval/report.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["threshold"] == 0.5
+assert set(r["domains"]) == {"test", "test-snow", "test-park"}, r["domains"].keys()
+for name, d in list(r["domains"].items()) + [("mean", r["mean"])]:
+    for k in ("iou", "precision", "recall", "ap"):
+        assert 0 <= d[k] <= 1, (name, k, d[k])
+        assert 0 <= d["semantic_only"][k] <= 1, (name, k)
+for d in r["domains"].values():
+    c = d["counts"]
+    assert d["images"] > 0 and c["tp"] + c["fp"] + c["fn"] + c["tn"] > 0
+    assert abs(d["iou"] - c["tp"] / max(1, c["tp"] + c["fp"] + c["fn"])) < 1e-12
+print("report ok:", {k: round(v["iou"], 3) for k, v in r["domains"].items()})
+PY
+test -s "$work/eval/report.md" && test -s "$work/eval/pr_curves.png" && ls "$work/eval/panels" | grep -q png
+
+# Stopped by --max-steps, resumed: the same weights and optimiser state as the straight run.
+train "$work/data" "$work/stopped" --max-steps 3 >/dev/null
+"$vita" train --out "$work/stopped" --data "$work/data" --resume --max-steps 0 --threads 1 --workers 1 >/dev/null
+cmp "$work/run/last.pt" "$work/stopped/last.pt"
+
+# Killed mid-epoch with SIGKILL (a checkpoint after every step), resumed: the same last.pt as a
+# straight run of that configuration.
+train "$work/data" "$work/straight" --config "$work/kill.yaml" >/dev/null
+"$vita" train --config a5-vita-cpu --config "$work/micro.yaml" --config "$work/kill.yaml" --data "$work/data" \
+  --out "$work/killed" --threads 1 --workers 1 > "$work/killed.log" &
+pid=$!  # vita itself, not a subshell: SIGKILL must reach the trainer
+for _ in $(seq 1200); do
+  grep -q " step 8/" "$work/killed.log" 2>/dev/null && break
+  sleep 0.05
+done
+kill -9 "$pid"
+wait "$pid" 2>/dev/null || true
+if grep -q "done in" "$work/killed.log"; then echo "the run ended before it was killed" >&2; exit 1; fi
+"$vita" train --out "$work/killed" --data "$work/data" --resume --threads 1 --workers 1 >/dev/null
+cmp "$work/straight/last.pt" "$work/killed/last.pt"
+
+# Broken data fails before training, naming the file.
+cp -r "$work/data" "$work/broken"
+first=$(ls "$work/broken/train/images" | head -1)
+echo "not a png" > "$work/broken/train/images/$first"
+if train "$work/broken" "$work/broken-run" 2> "$work/broken.err"; then exit 1; fi
+grep -q "$first" "$work/broken.err"
+test ! -e "$work/broken-run/last.pt"
+echo "train/eval end to end: ok"
