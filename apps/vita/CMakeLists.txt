@@ -14,6 +14,8 @@ endif()
 add_executable(vita_cli main.cpp ${VITA_APP_SOURCES} ${VITA_APP_TORCH_SOURCES})
 set_target_properties(vita_cli PROPERTIES OUTPUT_NAME vita RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_include_directories(vita_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# `vita data check` finds the shipped class remaps (data/remaps) of an uninstalled build here.
+target_compile_definitions(vita_cli PRIVATE VITA_APP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(vita_cli PRIVATE vita::vita vita::opencv CLI11::CLI11 nlohmann_json::nlohmann_json)
 find_package(Threads REQUIRED)
 target_link_libraries(vita_cli PRIVATE Threads::Threads)
@@ -46,7 +48,7 @@ if(VITA_BUILD_TESTS)
   set(_cli $<TARGET_FILE:vita_cli>)
   set(_work ${CMAKE_CURRENT_BINARY_DIR}/cli-test)
   add_test(NAME "cli: every subcommand has --help"
-    COMMAND bash -c "set -e; ${_cli} --help; for c in pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2> $<$<BOOL:${VITA_HAS_TORCH}>:model> $<$<BOOL:${VITA_HAS_TORCH}>:infer>; do ${_cli} $c --help > /dev/null; done")
+    COMMAND bash -c "set -e; ${_cli} --help; for c in data 'data check' pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2> $<$<BOOL:${VITA_HAS_TORCH}>:model> $<$<BOOL:${VITA_HAS_TORCH}>:infer>; do ${_cli} $c --help > /dev/null; done")
   add_test(NAME "cli: usage errors exit with status 2 and one line on stderr"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/usage_errors.sh ${_cli} ${_work}-usage
             $<BOOL:${VITA_HAS_TORCH}> $<BOOL:${_vita_cli_yaml}>)
@@ -55,5 +57,11 @@ if(VITA_BUILD_TESTS)
   add_test(NAME "cli: pseudo-labels labels the synthetic training split, resumably"
     COMMAND bash -c "set -e; d=${_work}/synth/train; ${_cli} pseudo-labels --depth $d/depth --labels $d/labels --class-map ${_work}/synth/classes.json --depth-kind inverse_depth --images $d/images --out ${_work}/pl --preview; n=$(ls ${_work}/pl | grep -c slope); test $n -gt 0; ${_cli} pseudo-labels --depth $d/depth --labels $d/labels --class-map ${_work}/synth/classes.json --depth-kind inverse_depth --out ${_work}/pl 2>&1 | tee ${_work}/second.log; grep -q ': 0 labelled' ${_work}/second.log")
   set_tests_properties("cli: pseudo-labels labels the synthetic training split, resumably" PROPERTIES
+    DEPENDS "cli: synth renders and evaluates a small dataset")
+  # vita data check validates every split of the synthetic dataset and prints its statistics; a corrupt
+  # image in a copy of a split fails with status 1 and an error naming the file.
+  add_test(NAME "cli: data check validates a dataset and names a corrupt file"
+    COMMAND bash -c "set -e; ${_cli} data check --dataset synth --root ${_work}/synth --need-depth > ${_work}/check.log; grep -q 'split train: ' ${_work}/check.log; grep -q 'positive rate over labelled pixels' ${_work}/check.log; rm -rf ${_work}/broken; mkdir -p ${_work}/broken; cp -r ${_work}/synth/train/images ${_work}/broken/images; cp -r ${_work}/synth/train/labels ${_work}/broken/labels; f=$(ls ${_work}/broken/images | head -1); echo garbage > ${_work}/broken/images/$f; set +e; ${_cli} data check --dataset folder --root ${_work}/broken --labels ${_work}/synth/classes.json 2> ${_work}/broken.err; rc=$?; set -e; test $rc -eq 1; grep -q \"broken/images/$f\" ${_work}/broken.err")
+  set_tests_properties("cli: data check validates a dataset and names a corrupt file" PROPERTIES
     DEPENDS "cli: synth renders and evaluates a small dataset")
 endif()
