@@ -17,8 +17,8 @@ using namespace vita::data;
 
 namespace {
 
-/// n in-memory samples (image colour from the index); sample `fail_at` throws; loads take a
-/// little, index-dependent time so that workers finish out of order.
+/// n in-memory samples (image colour from the index); sample `fail_at` throws; every third
+/// sample loads slowly, so that workers finish their batches out of order.
 class memory_dataset : public dataset
 {
 public:
@@ -35,7 +35,8 @@ public:
     {
         if (i == fail_at_)
             throw vita::argument_error("cannot decode image 'm/" + std::to_string(i) + ".png'");
-        std::this_thread::sleep_for(std::chrono::microseconds(200 * ((i * 7) % 5)));
+        if (i % 3 == 0)  // slow samples: batches holding them finish after later ones
+            std::this_thread::sleep_for(std::chrono::milliseconds(4));
         sample s;
         s.id = files_[i].id;
         s.image = vita::test::colourful(12, 10, static_cast<int>(i));

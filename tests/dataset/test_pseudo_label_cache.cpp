@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include <vita/data/folder.hpp>
 #include <vita/data/pseudo_label_cache.hpp>
 #include <vita/data/synth_split.hpp>
 
@@ -110,5 +111,42 @@ TEST_CASE("pseudo_label_cache computes paper_pseudo_labeler's values, reuses the
     sample v = val->load(0);
     CHECK_THROWS_WITH(cache.attach(v), Contains("no entry for sample '" + v.id + "'"));
     CHECK_THROWS_WITH(pseudo_label_cache(root / "nowhere").check_settings(kind), Contains("no settings.json"));
+}
+
+TEST_CASE("The cache fits the ground to label 1 only: ignore (255) is not ground", "[dataset][pseudo_label_cache]")
+{
+    // a folder copy of a synth split whose non-traversable pixels with depth are all "ignore"
+    const auto root = vita::test::fresh_dir("pl_cache_ignore");
+    vita::test::render_synth(root / "synth", 6, 32);
+    const auto train = open_synth_split(root / "synth", "train");
+    const auto folder = root / "folder";
+    for (std::size_t i = 0; i < train->size(); ++i) {
+        const sample s = train->load(i);
+        const std::string stem = fs::path(s.id).filename().string();
+        fs::create_directories(folder / "images");
+        fs::copy_file(train->files(i).image, folder / "images" / (stem + ".png"));
+        vita::test::write_npy(folder / "depth" / (stem + ".npy"), s.depth);
+        vita::test::write_png(folder / "labels" / (stem + ".png"), vita::test::gray(32, 32, [&](int r, int c) {
+                                  return s.label.at<std::uint8_t>(r, c) == 1 ? 1 : std::isfinite(s.depth.at<float>(r, c)) ? 255 : 0;
+                              }));
+    }
+    folder_options o{label_encoding::binary_0_1()};
+    o.depth_kind = vita::geometry::depth_kind::inverse_depth;
+    const auto d = open_folder(folder, o);
+    pseudo_label_cache cache(root / "cache");
+    cache.ensure(*d, 2);
+    for (std::size_t i = 0; i < d->size(); ++i) {
+        sample s = d->load(i);
+        cache.attach(s);
+        const auto want = direct(s, vita::geometry::depth_kind::inverse_depth);
+        bool same = true;
+        for (int r = 0; r < 32; ++r)
+            for (int c = 0; c < 32; ++c) {
+                const std::size_t k = static_cast<std::size_t>(r) * 32 + c;
+                same &= want.valid.values[k] == 0 ? std::isnan(s.elevation.at<float>(r, c))
+                                                  : s.elevation.at<float>(r, c) == want.elevation.values[k];
+            }
+        CHECK(same);
+    }
 }
 #endif
