@@ -19,7 +19,8 @@ file(GLOB VITA_CORE_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/geometry/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/io/test_*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/synth/test_*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/synth/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/train/test_*.cpp)
 
 # main.cpp defines CATCH_CONFIG_RUNNER before including Catch2, so it can use neither a precompiled
 # header that already holds catch.hpp nor a unity batch that includes another test first.
@@ -60,6 +61,11 @@ if(VITA_HAS_TORCH)
     vita_project_target(vita_torch_tests)
     catch_discover_tests(vita_torch_tests TEST_PREFIX "nn: " PROPERTIES TIMEOUT 900)
   endif()
+endif()
+
+# The data-parallel primitives: multi-process programs and their checks (tests/distributed/).
+if(VITA_HAS_TORCH)
+  add_subdirectory(distributed)
 endif()
 
 # Build-level checks: they compile rather than run, so one configuration needs them (the sanitized
