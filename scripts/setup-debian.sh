@@ -9,10 +9,12 @@ packages=(
   catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libfmt-dev
   libopencv-dev zlib1g-dev
   libtorch-dev libopenblas0-pthread        # LibTorch calls the system BLAS: OpenBLAS, not the reference BLAS
+  libgloo-dev                              # headers of the Gloo that LibTorch links: c10d's ProcessGroupGloo (vita/nn/distributed)
   python3-torch python3-numpy              # optional reference rows in bench/ and fixture cross-checks
 )
 if [[ "${VITA_WITH_TORCH:-AUTO}" == "OFF" ]]; then
   packages=("${packages[@]/libtorch-dev/}")
+  packages=("${packages[@]/libgloo-dev/}")
   packages=("${packages[@]/python3-torch/}")
 fi
 

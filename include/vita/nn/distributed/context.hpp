@@ -115,10 +115,15 @@ inline std::string first_line(const std::exception& e)
 /// timeout passed — the ranks whose count is behind this rank's are the ones that never got
 /// there, and the `peer_error` names them: "all_reduce failed on rank 0 of 2: rank 1 did not
 /// reach collective call 3 (it made 1) …". When the store itself is gone, rank 0 (which serves
-/// it) is named. A copy shares the same process group.
+/// it) is named. Move-only: the count of calls made belongs to one object per rank.
 class context
 {
 public:
+    context(context&&) = default;
+    context& operator=(context&&) = default;
+    context(const context&) = delete;
+    context& operator=(const context&) = delete;
+
     /// Joins the job described by `env`: rendezvous through the store, then the process group.
     /// Blocks until all `env.world_size` ranks have joined or `options.timeout` has passed.
     /// @throws vita::argument_error for an unknown backend or store, a timeout <= 0, or a
@@ -160,7 +165,8 @@ public:
             fail("broadcast", e);
         }
         for (std::size_t i = 0; i < tensors.size(); ++i)
-            tensors[i].copy_(staged[i][0]);
+            if (!staged[i][0].is_same(tensors[i]))
+                tensors[i].copy_(staged[i][0]);
     }
 
     /// Sums each tensor over the ranks, in place (e.g. confusion counts: int64 sums are exact,
