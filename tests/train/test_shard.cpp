@@ -10,6 +10,7 @@
 #include <vita/train/shard.hpp>
 
 using vita::train::epoch_order;
+using vita::train::local_batch;
 using vita::train::shard;
 using vita::train::shard_remainder;
 
@@ -92,6 +93,44 @@ TEST_CASE("the b-th local batches of W ranks are the b-th global batch of one pr
         std::sort(one_process.begin(), one_process.end());
         REQUIRE(union_of_ranks == one_process);
     }
+}
+
+TEST_CASE("local_batch is the slice of the shard, and a step reads the same samples for any W", "[train][shard]")
+{
+    for (std::size_t n : {12u, 13u}) {
+        const auto order = epoch_order(n, 11, 1);
+        const std::size_t global = 4;
+        for (std::size_t w : {1u, 2u, 4u})
+            for (std::size_t r = 0; r < w; ++r) {
+                const auto s = shard(order, r, w);
+                const std::size_t local = global / w;
+                for (std::size_t step = 0; step * local + local <= s.size(); ++step) {
+                    CAPTURE(n, w, r, step);
+                    REQUIRE(local_batch(order, step, global, r, w) ==
+                            std::vector<std::size_t>(s.begin() + static_cast<long>(step * local),
+                                                     s.begin() + static_cast<long>((step + 1) * local)));
+                }
+            }
+        // Resuming at step 2 with W = 4 instead of W = 1 or 2: the same samples.
+        for (std::size_t step = 0; step < 3; ++step) {
+            std::vector<std::size_t> by_w[3];
+            const std::size_t ws[3] = {1, 2, 4};
+            for (int k = 0; k < 3; ++k) {
+                for (std::size_t r = 0; r < ws[k]; ++r) {
+                    const auto b = local_batch(order, step, global, r, ws[k]);
+                    by_w[k].insert(by_w[k].end(), b.begin(), b.end());
+                }
+                std::sort(by_w[k].begin(), by_w[k].end());
+            }
+            REQUIRE(by_w[0] == by_w[1]);
+            REQUIRE(by_w[0] == by_w[2]);
+        }
+    }
+    using Catch::Matchers::Contains;
+    REQUIRE_THROWS_WITH(local_batch(iota(8), 0, 6, 0, 4), Contains("'global_batch' is 6; expected a positive multiple of world_size = 4"));
+    REQUIRE_THROWS_WITH(local_batch(iota(8), 0, 0, 0, 1), Contains("'global_batch' is 0"));
+    REQUIRE_THROWS_WITH(local_batch(iota(8), 0, 4, 4, 4), Contains("'rank' is 4"));
+    REQUIRE_THROWS_WITH(local_batch({}, 0, 4, 0, 4), Contains("'epoch_order' is empty"));
 }
 
 TEST_CASE("epoch_order is a permutation fixed by seed + epoch", "[train][shard]")

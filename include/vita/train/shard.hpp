@@ -7,6 +7,7 @@
 /// @code
 /// const auto order = vita::train::epoch_order(dataset_size, seed, epoch);          // same on every rank
 /// const auto mine = vita::train::shard(order, rank, world_size);                    // positions rank, rank+W, …
+/// const auto batch = vita::train::local_batch(order, step, global_batch, rank, world_size);  // = a slice of `mine`
 /// @endcode
 
 #include <cstddef>
@@ -68,6 +69,32 @@ inline std::vector<std::size_t> shard(const std::vector<std::size_t>& epoch_orde
     std::vector<std::size_t> mine(per_rank);
     for (std::size_t i = 0; i < per_rank; ++i)
         mine[i] = epoch_order[(rank + i * world_size) % n];  // % n: the padded tail wraps to the head
+    return mine;
+}
+
+/// The samples that `rank` reads at step `step` of an epoch with global batch B:
+/// \f[ \text{order}[(sB + r + jW) \bmod N],\quad 0 \le j < B/W, \f]
+/// which is `shard(order, rank, W, pad)[s·B/W + j]` without building the shard. A step is thus
+/// fixed by the global batch and the epoch's positions alone, whatever W: a run resumed from
+/// its global step with another world size reads the same samples from there on (a checkpoint
+/// needs the global step, the global batch and the seed, not the old W). Positions past N wrap
+/// to the head, as `shard_remainder::pad`.
+/// @param global_batch B, a multiple of world_size (the local batch is B/W).
+/// @throws vita::argument_error for an empty order, B not a positive multiple of W, or rank >= W.
+inline std::vector<std::size_t> local_batch(const std::vector<std::size_t>& epoch_order, std::size_t step,
+                                            std::size_t global_batch, std::size_t rank, std::size_t world_size)
+{
+    check_arg(!epoch_order.empty(), "epoch_order", "is empty; expected the sample indices of an epoch");
+    check_arg(world_size >= 1, "world_size", "is 0; expected at least 1 rank");
+    check_arg(rank < world_size, "rank",
+              "is " + std::to_string(rank) + "; expected a rank in [0, world_size = " + std::to_string(world_size) + ")");
+    check_arg(global_batch > 0 && global_batch % world_size == 0, "global_batch",
+              "is " + std::to_string(global_batch) + "; expected a positive multiple of world_size = " +
+                  std::to_string(world_size));
+    const std::size_t n = epoch_order.size(), local = global_batch / world_size;
+    std::vector<std::size_t> mine(local);
+    for (std::size_t j = 0; j < local; ++j)
+        mine[j] = epoch_order[(step * global_batch + rank + j * world_size) % n];
     return mine;
 }
 
