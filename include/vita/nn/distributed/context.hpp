@@ -114,8 +114,8 @@ inline std::string first_line(const std::exception& e)
 /// round trip), so that when a collective fails — a peer's socket closed, or the backend's
 /// timeout passed — the ranks whose count is behind this rank's are the ones that never got
 /// there, and the `peer_error` names them: "all_reduce failed on rank 0 of 2: rank 1 did not
-/// reach collective call 3 (it made 1) …". When the store itself is gone, rank 0 (which serves
-/// it) is named. Move-only: the count of calls made belongs to one object per rank.
+/// reach collective call 3 (it made 1) …". When a TCP store is gone, rank 0 (which serves it)
+/// is named. Move-only: the count of calls made belongs to one object per rank.
 class context
 {
 public:
@@ -267,7 +267,8 @@ private:
             if (who.empty())
                 who = "a peer failed during it (every rank reached it)";
         } catch (const std::exception&) {
-            who = "the rendezvous store is unreachable, so rank 0 (which serves it) is gone";
+            who = tcp_store_ ? "the rendezvous store is unreachable, so rank 0 (which serves it) is gone"
+                             : "the rendezvous file store is unreachable, so no rank can be named";
         }
         throw peer_error(std::string(what) + " failed on rank " + std::to_string(rank_) + " of " +
                          std::to_string(world_size_) + " (" + backend_ + ", timeout " +
@@ -281,6 +282,7 @@ private:
     torch::Device device_ = torch::kCPU;
     std::chrono::milliseconds timeout_{0};
     c10::intrusive_ptr<c10d::Store> store_;
+    bool tcp_store_ = false;  ///< a TCPStore, served by rank 0 (else a FileStore)
     detail::process_group_calls calls_;
     std::int64_t calls_made_ = 0;
 };
@@ -317,6 +319,7 @@ inline context context::create(const launch_environment& env, const process_grou
             o.waitWorkers = true;
             o.timeout = options.timeout;
             c.store_ = c10::make_intrusive<c10d::TCPStore>(env.master_addr, o);
+            c.tcp_store_ = true;
         }
     } catch (const std::exception& e) {
         throw peer_error("rendezvous failed on rank " + std::to_string(env.rank) + " of " +
