@@ -64,6 +64,11 @@ if(VITA_HAS_TORCH)
   endif()
 endif()
 
+# The data-parallel primitives: multi-process programs and their checks (tests/distributed/).
+if(VITA_HAS_TORCH)
+  add_subdirectory(distributed)
+endif()
+
 # Build-level checks: they compile rather than run, so one configuration needs them (the sanitized
 # build of scripts/test.sh turns them off).
 option(VITA_BUILD_CHECKS "Header self-containment, compile-fail and install-consumer tests" ON)
