@@ -28,6 +28,7 @@
 #include <vita/nn/distributed/launch_environment.hpp>
 #include <vita/nn/vita_model/config.hpp>
 #include <vita/nn/vita_model/vita_model.hpp>
+#include <vita/data/order.hpp>
 #include <vita/train/shard.hpp>
 
 #include "launch.hpp"
@@ -141,7 +142,7 @@ int train(const train_options& o, int argc, char** argv)
         opt = std::make_unique<torch::optim::AdamW>(model->parameters(), torch::optim::AdamWOptions(1e-3));
 
     const std::size_t n = static_cast<std::size_t>(o.samples);
-    const std::size_t per_rank = vita::train::shard(vita::train::epoch_order(n, o.seed, 0), rank, world).size();
+    const std::size_t per_rank = vita::train::shard(vita::data::epoch_order(n, o.seed, 0, true), rank, world).size();
     const std::size_t steps_per_epoch = per_rank / local_batch;
     if (steps_per_epoch == 0)
         throw CLI::ValidationError("--global-batch", "is larger than the data set of --samples");
@@ -154,7 +155,7 @@ int train(const train_options& o, int argc, char** argv)
             timed_from = clock::now();  // step 0 warms up allocations and connections
         const std::size_t epoch = static_cast<std::size_t>(step) / steps_per_epoch;
         const std::size_t first = (static_cast<std::size_t>(step) % steps_per_epoch) * local_batch;
-        const auto mine = vita::train::shard(vita::train::epoch_order(n, o.seed, epoch), rank, world);
+        const auto mine = vita::train::shard(vita::data::epoch_order(n, o.seed, epoch, true), rank, world);
         std::vector<std::int64_t> batch(mine.begin() + static_cast<long>(first),
                                         mine.begin() + static_cast<long>(first + local_batch));
         const auto index = torch::tensor(batch, torch::TensorOptions().dtype(torch::kLong));
@@ -177,7 +178,7 @@ int train(const train_options& o, int argc, char** argv)
     // samples; the all-reduced counts are those of one process.
     torch::NoGradGuard no_grad;
     auto confusion = torch::zeros({classes, classes}, torch::TensorOptions().dtype(torch::kLong));
-    const auto order = vita::train::epoch_order(n, o.seed, 0);
+    const auto order = vita::data::epoch_order(n, o.seed, 0, true);
     const auto mine = vita::train::shard(order, rank, world);
     for (std::size_t i = 0; i < mine.size(); ++i) {
         if (rank + i * world >= n)

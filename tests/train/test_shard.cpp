@@ -7,9 +7,10 @@
 #include <numeric>
 #include <vector>
 
+#include <vita/data/order.hpp>
 #include <vita/train/shard.hpp>
 
-using vita::train::epoch_order;
+
 using vita::train::local_batch;
 using vita::train::shard;
 using vita::train::shard_remainder;
@@ -46,7 +47,7 @@ TEST_CASE("shards are disjoint and their union is the epoch", "[train][shard]")
     for (std::size_t n : {1u, 5u, 12u, 13u, 31u})
         for (std::size_t w : {1u, 2u, 3u, 4u, 8u}) {
             CAPTURE(n, w);
-            const auto order = epoch_order(n, 42, 3);
+            const auto order = vita::data::epoch_order(n, 42, 3, true);
             // pad: every rank gets ceil(N/W); the union covers every sample; only the padded
             // positions (the first ceil(N/W)·W − N of the order) appear twice.
             std::vector<std::size_t> seen(n, 0);
@@ -79,7 +80,7 @@ TEST_CASE("shards are disjoint and their union is the epoch", "[train][shard]")
 TEST_CASE("the b-th local batches of W ranks are the b-th global batch of one process", "[train][shard]")
 {
     const std::size_t n = 24, w = 3, local = 2, global = w * local;
-    const auto order = epoch_order(n, 7, 0);
+    const auto order = vita::data::epoch_order(n, 7, 0, true);
     for (std::size_t b = 0; b < n / global; ++b) {
         std::vector<std::size_t> union_of_ranks;
         for (std::size_t r = 0; r < w; ++r) {
@@ -98,7 +99,7 @@ TEST_CASE("the b-th local batches of W ranks are the b-th global batch of one pr
 TEST_CASE("local_batch is the slice of the shard, and a step reads the same samples for any W", "[train][shard]")
 {
     for (std::size_t n : {12u, 13u}) {
-        const auto order = epoch_order(n, 11, 1);
+        const auto order = vita::data::epoch_order(n, 11, 1, true);
         const std::size_t global = 4;
         for (std::size_t w : {1u, 2u, 4u})
             for (std::size_t r = 0; r < w; ++r) {
@@ -133,26 +134,7 @@ TEST_CASE("local_batch is the slice of the shard, and a step reads the same samp
     REQUIRE_THROWS_WITH(local_batch({}, 0, 4, 0, 4), Contains("'epoch_order' is empty"));
 }
 
-TEST_CASE("epoch_order is a permutation fixed by seed + epoch", "[train][shard]")
-{
-    const auto a = epoch_order(100, 5, 2);
-    auto sorted = a;
-    std::sort(sorted.begin(), sorted.end());
-    REQUIRE(sorted == iota(100));
-    REQUIRE(epoch_order(100, 5, 2) == a);
-    REQUIRE(epoch_order(100, 6, 1) == a);  // seed + epoch, as DistributedSampler
-    REQUIRE(epoch_order(100, 5, 3) != a);
-    REQUIRE(a != iota(100));
-    REQUIRE(epoch_order(1, 0, 0) == std::vector<std::size_t>{0});
-    // Unbiased: over many seeds, every sample lands in position 0 about equally often.
-    std::vector<int> first(5, 0);
-    for (std::uint64_t s = 0; s < 5000; ++s)
-        ++first[epoch_order(5, s, 0)[0]];
-    for (int c : first)
-        REQUIRE(c == Approx(1000).margin(120));  // binomial sd ≈ 28
-}
-
-TEST_CASE("shard and epoch_order reject what they cannot split", "[train][shard]")
+TEST_CASE("shard and local_batch reject what they cannot split", "[train][shard]")
 {
     using Catch::Matchers::Contains;
     const auto order = iota(4);
@@ -161,5 +143,4 @@ TEST_CASE("shard and epoch_order reject what they cannot split", "[train][shard]
     REQUIRE_THROWS_WITH(shard(order, 2, 2), Contains("'rank' is 2; expected a rank in [0, world_size = 2)"));
     REQUIRE_THROWS_WITH(shard(order, 0, 5, shard_remainder::drop), Contains("has 4 samples"));
     REQUIRE(shard(order, 4, 5) == std::vector<std::size_t>{0});  // pad wraps: N < W still works
-    REQUIRE_THROWS_AS(epoch_order(0, 0, 0), vita::argument_error);
 }

@@ -5,14 +5,13 @@
 /// of torch's `DistributedSampler`. No LibTorch here: the order is a vector of sample indices.
 ///
 /// @code
-/// const auto order = vita::train::epoch_order(dataset_size, seed, epoch);          // same on every rank
+/// const auto order = vita::data::epoch_order(dataset_size, seed, epoch, true);          // same on every rank
 /// const auto mine = vita::train::shard(order, rank, world_size);                    // positions rank, rank+W, …
 /// const auto batch = vita::train::local_batch(order, step, global_batch, rank, world_size);  // = a slice of `mine`
 /// @endcode
 
 #include <cstddef>
 #include <cstdint>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -48,7 +47,7 @@ enum class shard_remainder
 /// order, with `pad` the whole order plus the repeated head. Padding repeats the order cyclically,
 /// so it works even when N < W (each rank then still gets one sample).
 ///
-/// @param epoch_order the epoch's order of sample indices, the same on every rank (`epoch_order`);
+/// @param epoch_order the epoch's order of sample indices, the same on every rank (`vita::data::epoch_order`);
 ///        must not be empty.
 /// @param rank in [0, world_size).
 /// @param world_size W >= 1; with `drop`, W <= N.
@@ -96,32 +95,6 @@ inline std::vector<std::size_t> local_batch(const std::vector<std::size_t>& epoc
     for (std::size_t j = 0; j < local; ++j)
         mine[j] = epoch_order[(step * global_batch + rank + j * world_size) % n];
     return mine;
-}
-
-/// The shuffled order of the samples 0 … n−1 for `epoch`, identical on every rank and every
-/// platform: a Fisher–Yates shuffle driven by `std::mt19937_64` seeded with
-/// `seed + epoch` (as `DistributedSampler`, which seeds `torch.Generator` with `seed + epoch`),
-/// with exact (unbiased, rejection-sampled) draws instead of `std::uniform_int_distribution`,
-/// whose algorithm the standard leaves to the library.
-/// @param n the data set size, >= 1.
-inline std::vector<std::size_t> epoch_order(std::size_t n, std::uint64_t seed, std::uint64_t epoch)
-{
-    check_arg(n >= 1, "n", "is 0; expected a data set of at least one sample");
-    std::vector<std::size_t> order(n);
-    for (std::size_t i = 0; i < n; ++i)
-        order[i] = i;
-    std::mt19937_64 engine(seed + epoch);
-    for (std::size_t i = n - 1; i > 0; --i) {
-        // A uniform draw in [0, i]: reject the top partial copy of the range [0, 2^64).
-        const std::uint64_t bound = std::uint64_t(i) + 1;
-        const std::uint64_t limit = std::mt19937_64::max() - std::mt19937_64::max() % bound;
-        std::uint64_t x;
-        do
-            x = engine();
-        while (x >= limit);
-        std::swap(order[i], order[static_cast<std::size_t>(x % bound)]);
-    }
-    return order;
 }
 
 }  // namespace vita::train

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -133,6 +134,8 @@ public:
             for (std::int64_t k = 0; k < per_token.numel(); ++k)
                 r.semantic_per_token[static_cast<std::size_t>(k)] += per_token[k].item<double>() / n;
         }
+        if (gradient_hook_)
+            gradient_hook_();
         r.grad_norm = clip_gradients();
         if (!std::isfinite(r.grad_norm))
             throw numeric_error("training step " + std::to_string(progress_.step + 1) +
@@ -144,6 +147,10 @@ public:
         ++progress_.batch_in_epoch;
         return r;
     }
+
+    /// Calls `hook` in every step after the backward passes and before clipping: where data-parallel
+    /// training averages the gradients over the ranks (<vita/nn/distributed/gradient_reducer.hpp>).
+    void on_gradients(std::function<void()> hook) { gradient_hook_ = std::move(hook); }
 
     /// Marks the end of an epoch (the next `step` is the first of the next epoch).
     void end_epoch()
@@ -213,6 +220,7 @@ private:
     AdamW optimizer_;
     ::vita::train::cosine_schedule schedule_;
     std::int64_t steps_per_epoch_ = 1;
+    std::function<void()> gradient_hook_;
     bool autocast_ = false;  ///< bfloat16 autocast of the forward pass (CUDA, precision auto or bfloat16)
     TrainProgress progress_;
 };
