@@ -37,6 +37,7 @@ std::string command_path(const CLI::App& app)
 int main(int argc, char** argv)
 {
     vita::keep_large_allocations_in_heap();  // image-sized arrays: see <vita/core/memory.hpp>
+    vita::app::program_arguments().assign(argv, argv + argc);
     CLI::App app{"vita: reliable traversability estimation from a single RGB image"};
     app.set_version_flag("--version", vita::version_string);
     app.require_subcommand(1);

@@ -22,6 +22,14 @@ inline std::vector<command>& registry()
     return commands;
 }
 
+/// The program's own argc/argv (set by main), for commands that re-execute it (the launcher of
+/// `vita train --nproc-per-node`).
+inline std::vector<char*>& program_arguments()
+{
+    static std::vector<char*> args;
+    return args;
+}
+
 struct registrar
 {
     registrar(std::string name, void (*add)(CLI::App&)) { registry().push_back({std::move(name), add}); }

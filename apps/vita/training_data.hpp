@@ -136,11 +136,13 @@ struct evaluated_image
 
 /// Evaluates `model` on every sample of `d` (resized to the model's input), accumulating T and P
 /// against the labels; calls `keep` for the first `keep_first` images (qualitative panels).
+/// With `subset` (dataset indices), only those samples are evaluated (a rank's share).
 inline metrics::domain_scores evaluate_dataset(nn::vita_model::VitaModel& model, const nn::vita_model::VitaConfig& config,
                                                const data::dataset& d, torch::Device device, std::size_t batch_size,
                                                unsigned workers, bool show_progress,
                                                std::size_t keep_first = 0,
-                                               const std::function<void(evaluated_image)>& keep = {})
+                                               const std::function<void(evaluated_image)>& keep = {},
+                                               const std::vector<std::size_t>* subset = nullptr)
 {
     torch::NoGradGuard no_grad;
     model->eval();
@@ -151,11 +153,14 @@ inline metrics::domain_scores evaluate_dataset(nn::vita_model::VitaModel& model,
     lo.shuffle = false;
     lo.drop_last = false;
     data::loader load(d, lo, [s](const data::sample& x, std::uint64_t) { return data::resize_to(x, s); });
-    load.start_epoch(0);
+    if (subset)
+        load.start_epoch(*subset, 0);
+    else
+        load.start_epoch(0);
     metrics::domain_evaluation e;
     std::optional<progress_bar> bar;
     if (show_progress)
-        bar.emplace("eval " + d.name(), d.size());
+        bar.emplace("eval " + d.name(), subset ? subset->size() : d.size());
     std::size_t seen = 0;
     while (auto batch = load.next()) {
         const auto b = nn::training::to_batch(*batch, s, device);

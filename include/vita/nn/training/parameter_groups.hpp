@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <torch/torch.h>
@@ -57,12 +58,13 @@ struct ParameterGroup
 inline std::vector<ParameterGroup> parameter_groups(const vita_model::VitaModelImpl& model,
                                                     const ::vita::train::train_options& o)
 {
-    std::vector<ParameterGroup> groups = {{"encoder", o.lr_encoder, o.weight_decay},
-                                          {"encoder/no_decay", o.lr_encoder, 0.0},
-                                          {"decoder", o.lr_decoder, o.weight_decay},
-                                          {"decoder/no_decay", o.lr_decoder, 0.0},
-                                          {"geometric", o.lr_geometric, o.weight_decay},
-                                          {"geometric/no_decay", o.lr_geometric, 0.0}};
+    std::vector<ParameterGroup> groups;
+    for (const auto& [name, lr] : {std::pair<const char*, double>{"encoder", o.lr_encoder},
+                                   {"decoder", o.lr_decoder},
+                                   {"geometric", o.lr_geometric}}) {
+        groups.push_back({name, lr, o.weight_decay, {}, {}});
+        groups.push_back({std::string(name) + "/no_decay", lr, 0.0, {}, {}});
+    }
     for (const auto& p : model.named_parameters()) {
         if (!p.value().requires_grad())
             continue;
