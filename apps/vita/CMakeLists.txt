@@ -41,12 +41,13 @@ endif()
 # and one line (test/usage_errors.sh); a small synthetic dataset is rendered and evaluated, its
 # evaluation table asserted within a tolerance (test/check_synth_evaluation.py); and the batch
 # pseudo-labeller labels its training split (twice: the second run must skip every image it
-# already labelled).
+# already labelled); the corruption suite writes its layout, skips it on a second run and gives the
+# same bytes for one and two threads (test/check_corrupt.sh).
 if(VITA_BUILD_TESTS)
   set(_cli $<TARGET_FILE:vita_cli>)
   set(_work ${CMAKE_CURRENT_BINARY_DIR}/cli-test)
   add_test(NAME "cli: every subcommand has --help"
-    COMMAND bash -c "set -e; ${_cli} --help; for c in pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2> $<$<BOOL:${VITA_HAS_TORCH}>:model> $<$<BOOL:${VITA_HAS_TORCH}>:infer>; do ${_cli} $c --help > /dev/null; done")
+    COMMAND bash -c "set -e; ${_cli} --help; for c in corrupt pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2> $<$<BOOL:${VITA_HAS_TORCH}>:model> $<$<BOOL:${VITA_HAS_TORCH}>:infer>; do ${_cli} $c --help > /dev/null; done")
   add_test(NAME "cli: usage errors exit with status 2 and one line on stderr"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/usage_errors.sh ${_cli} ${_work}-usage
             $<BOOL:${VITA_HAS_TORCH}> $<BOOL:${_vita_cli_yaml}>)
@@ -56,4 +57,6 @@ if(VITA_BUILD_TESTS)
     COMMAND bash -c "set -e; d=${_work}/synth/train; ${_cli} pseudo-labels --depth $d/depth --labels $d/labels --class-map ${_work}/synth/classes.json --depth-kind inverse_depth --images $d/images --out ${_work}/pl --preview; n=$(ls ${_work}/pl | grep -c slope); test $n -gt 0; ${_cli} pseudo-labels --depth $d/depth --labels $d/labels --class-map ${_work}/synth/classes.json --depth-kind inverse_depth --out ${_work}/pl 2>&1 | tee ${_work}/second.log; grep -q ': 0 labelled' ${_work}/second.log")
   set_tests_properties("cli: pseudo-labels labels the synthetic training split, resumably" PROPERTIES
     DEPENDS "cli: synth renders and evaluates a small dataset")
+  add_test(NAME "cli: corrupt writes the ImageNet-C layout, resumably and the same for any thread count"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/check_corrupt.sh ${_cli} ${_work}-corrupt)
 endif()

@@ -1,0 +1,114 @@
+#pragma once
+/// @file
+/// The noise corruptions of ImageNet-C: Gaussian, shot (Poisson) and impulse (salt-and-pepper)
+/// noise, drawn independently for every channel value from counter-based streams, so an output is
+/// a pure function of (image, parameters, seed). The per-severity values: corruption.hpp.
+///
+/// @code
+/// cv::Mat noisy = vita::corrupt::gaussian_noise{0.18}(image, seed);   // severity 3
+/// @endcode
+///
+/// Reference: D. Hendrycks, T. Dietterich, "Benchmarking Neural Network Robustness to Common
+/// Corruptions and Perturbations", ICLR 2019; the parameters of github.com/bethgelab/imagecorruptions
+/// (`imagecorruptions/corruptions.py`). Differences from the reference: docs/corruptions.md.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include <vita/core/check.hpp>
+#include <vita/corrupt/detail/image.hpp>
+#include <vita/corrupt/detail/random.hpp>
+
+namespace vita::corrupt {
+
+/// Additive Gaussian noise: \f$ y = \mathrm{clip}(x + \sigma z, 0, 1),\ z \sim \mathcal N(0, 1) \f$
+/// with x = image / 255, per channel value. Severities 1–5: σ = 0.08, 0.12, 0.18, 0.26, 0.38.
+struct gaussian_noise
+{
+    double sigma = 0.08;  ///< standard deviation in units of the full range, >= 0
+
+    ::cv::Mat operator()(const ::cv::Mat& image, std::uint64_t seed) const
+    {
+        detail::check_image(image);
+        check_at_least(sigma, 0.0, "sigma");
+        ::cv::Mat x = detail::to_unit(image);
+        ::cv::Mat z(x.size(), x.type());
+        detail::fill_normal(z.ptr<float>(), z.total() * z.channels(), detail::stream_key(seed, 0), 0.0, sigma);
+        x += z;
+        return detail::from_unit(x);
+    }
+};
+
+/// Shot noise: \f$ y = \mathrm{clip}(k / c, 0, 1),\ k \sim \mathrm{Poisson}(c\,x) \f$ with x = image / 255:
+/// a sensor that counts c photons at full intensity. Severities 1–5: c = 60, 25, 12, 5, 3.
+///
+/// Sampled by inversion of the Poisson CDF, tabulated once per call for each of the 256 input values
+/// (so the cost does not grow with c); counts k >= c all saturate to 255 and share one table entry.
+struct shot_noise
+{
+    double photons = 60.0;  ///< c, photons at full intensity, > 0 (fewer = noisier)
+
+    ::cv::Mat operator()(const ::cv::Mat& image, std::uint64_t seed) const
+    {
+        detail::check_image(image);
+        check_greater(photons, 0.0, "photons");
+        // cdf[v][k] = P(K <= k) for K ~ Poisson(v / 255 · c), k < c; beyond, the output is 255.
+        const int counts = static_cast<int>(std::ceil(photons));
+        std::vector<std::vector<double>> cdf(256);
+        for (int v = 0; v < 256; ++v) {
+            const double lambda = v / 255.0 * photons;
+            double p = std::exp(-lambda), sum = 0.0;
+            for (int k = 0; k < counts; ++k) {
+                sum += p;
+                cdf[v].push_back(sum);
+                p *= lambda / (k + 1);
+            }
+        }
+        std::vector<std::uint8_t> level(static_cast<std::size_t>(counts) + 1, 255);
+        for (int k = 0; k < counts; ++k)
+            level[k] = ::cv::saturate_cast<std::uint8_t>(k * 255.0 / photons);
+        const ::cv::Mat src = image.isContinuous() ? image : image.clone();
+        ::cv::Mat out(src.size(), src.type());
+        const std::uint8_t* in = src.ptr<std::uint8_t>();
+        std::uint8_t* o = out.ptr<std::uint8_t>();
+        const std::uint64_t key = detail::stream_key(seed, 0);
+        const std::size_t n = src.total() * src.channels();
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto& c = cdf[in[i]];
+            const double u = detail::uniform_at(key, i);
+            o[i] = level[static_cast<std::size_t>(std::upper_bound(c.begin(), c.end(), u) - c.begin())];
+        }
+        return out;
+    }
+};
+
+/// Salt-and-pepper noise (`skimage.util.random_noise(mode='s&p')`): each channel value becomes 0 with
+/// probability a/2, 255 with probability a/2, and stays otherwise. Severities 1–5: a = 0.03, 0.06,
+/// 0.09, 0.17, 0.27.
+struct impulse_noise
+{
+    double amount = 0.03;  ///< a, the share of replaced values, in [0, 1]
+
+    ::cv::Mat operator()(const ::cv::Mat& image, std::uint64_t seed) const
+    {
+        detail::check_image(image);
+        check_arg(amount >= 0.0 && amount <= 1.0, "amount", "is " + std::to_string(amount) + " but must be in [0, 1]");
+        const ::cv::Mat src = image.isContinuous() ? image : image.clone();
+        ::cv::Mat out(src.size(), src.type());
+        const std::uint8_t* in = src.ptr<std::uint8_t>();
+        std::uint8_t* o = out.ptr<std::uint8_t>();
+        const std::uint64_t key = detail::stream_key(seed, 0);
+        const std::size_t n = src.total() * src.channels();
+        for (std::size_t i = 0; i < n; ++i) {
+            const double u = detail::uniform_at(key, i);
+            o[i] = u < 0.5 * amount ? 0 : u < amount ? 255 : in[i];
+        }
+        return out;
+    }
+};
+
+}  // namespace vita::corrupt
