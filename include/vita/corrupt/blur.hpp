@@ -122,7 +122,8 @@ struct defocus_blur
     }
 };
 
-/// Glass blur: \f$ y = G_\sigma * \mathrm{shuffle}(\lfloor 255\, G_\sigma * x \rfloor / 255) \f$, where the
+/// Glass blur: \f$ y = G_\sigma * \mathrm{shuffle}(\lfloor 255\, G_\sigma * x + 10^{-3} \rfloor / 255) \f$ (the 10⁻³
+/// keeps float rounding from truncating an exact integer to the one below), where the
 /// shuffle visits the pixels (h, w) with δ < h <= H − δ and δ < w <= W − δ, bottom-right to top-left, `iterations`
 /// times, and swaps each with (h + dy, w + dx), dx, dy uniform integers in [−δ, δ) (numpy's `randint`).
 /// \f$G_\sigma\f$ is `skimage.filters.gaussian`. Severities 1–5: (σ, δ, iterations) = (0.7, 1, 2),
@@ -144,8 +145,8 @@ struct glass_blur
         ::cv::Mat shuffled(blurred.size(), image.type());
         for (int r = 0; r < shuffled.rows; ++r)
             for (int c = 0; c < shuffled.cols * shuffled.channels(); ++c)
-                shuffled.ptr<std::uint8_t>(r)[c] =
-                    static_cast<std::uint8_t>(std::min(255.0f, 255.0f * blurred.ptr<float>(r)[c]));
+                shuffled.ptr<std::uint8_t>(r)[c] = static_cast<std::uint8_t>(  // truncation, as np.uint8,
+                    std::min(255.0f, 255.0f * blurred.ptr<float>(r)[c] + 1e-3f));   // of float-exact integers too
         const int d = max_delta, rows = shuffled.rows, cols = shuffled.cols, cn = shuffled.channels();
         const std::uint64_t key = detail::stream_key(seed, 0);
         for (int it = 0; it < iterations; ++it)

@@ -57,8 +57,8 @@ inline ::cv::Mat plasma_fractal(int size, double decay, std::uint64_t seed)
     }
     double lo = 0.0, hi = 0.0;
     ::cv::minMaxLoc(out, &lo, &hi);
-    if (hi > lo)
-        out = (out - lo) / (hi - lo);
+    for (std::size_t i = 0; i < out.total(); ++i)
+        m[i] = hi > lo ? static_cast<float>((m[i] - lo) / (hi - lo)) : 0.0f;  // exactly 0 and 1 at the extremes
     return out;
 }
 
