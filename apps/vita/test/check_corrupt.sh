@@ -46,4 +46,19 @@ cmp "$work/t1/jpeg_compression/3/a.ppm" "$work/t3/jpeg_compression/3/a.ppm"   # 
 
 "$vita" corrupt --in "$work/in" --contact-sheet "$work/sheet.png" > /dev/null
 test -s "$work/sheet.png"
+
+# usage errors: status 2 and one line naming the option
+usage_error() {  # usage_error <text on stderr> <args ...>
+    local text=$1 rc=0
+    shift
+    "$vita" corrupt "$@" 2> "$work/err" > /dev/null || rc=$?
+    test "$rc" -eq 2 && test "$(wc -l < "$work/err")" -eq 1 && grep -qF -- "$text" "$work/err" ||
+        { echo "expected status 2 and '$text' for: $*; got $rc: $(cat "$work/err")"; exit 1; }
+}
+usage_error "argument '--types' is 'fogg' but expected one of gaussian_noise" --in "$work/in" --out "$work/u" --types fog,fogg
+usage_error "--severities: '1,6' has the item '6' outside 1..5" --in "$work/in" --out "$work/u" --severities 1,6
+usage_error "--severities: '1-x' has the item '1-x', which is not a number" --in "$work/in" --out "$work/u" --severities 1-x
+usage_error "--out or --contact-sheet is required" --in "$work/in"
+usage_error "--in is required" --out "$work/u"
+test ! -e "$work/u"
 echo "check_corrupt: ok"
