@@ -7,7 +7,8 @@ but motion blur, JPEG, pixelate, elastic) are not here; this is *not* the imagec
 Usage:
   bench_corrupt.py FRAME.npy REPEATS
       FRAME.npy: uint8 (H, W, 3). Prints "<corruption>_ms=..." for each corruption: the time of
-      its five severities one after the other, the best of REPEATS.
+      its five severities one after the other, the best of REPEATS, in CPU time of the process
+      (time.process_time: the machine is shared, and the C++ rows are compared in CPU time too).
 """
 import math
 import sys
@@ -169,10 +170,10 @@ def main():
     for corruption in CORRUPTIONS:
         best = float('inf')
         for _ in range(repeats):
-            start = time.perf_counter()
+            start = time.process_time()
             for severity in range(1, 6):
                 np.uint8(corruption(frame, severity))
-            best = min(best, time.perf_counter() - start)
+            best = min(best, time.process_time() - start)
         print(f"{corruption.__name__}_ms={best * 1e3:.3f}", flush=True)
 
 

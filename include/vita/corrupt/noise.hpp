@@ -47,7 +47,9 @@ struct gaussian_noise
 /// a sensor that counts c photons at full intensity. Severities 1–5: c = 60, 25, 12, 5, 3.
 ///
 /// Sampled by inversion of the Poisson CDF, tabulated once per call for each of the 256 input values
-/// (so the cost does not grow with c); counts k >= c all saturate to 255 and share one table entry.
+/// (so the cost does not grow with c) with a guide table of 64 entries per value (indexed search,
+/// H. C. Chen, Y. Asau, 1974) to start the scan next to the answer; counts k >= c all saturate to
+/// 255 and share one table entry.
 struct shot_noise
 {
     double photons = 60.0;  ///< c, photons at full intensity, > 0 (fewer = noisier)
@@ -56,16 +58,24 @@ struct shot_noise
     {
         detail::check_image(image);
         check_greater(photons, 0.0, "photons");
-        // cdf[v][k] = P(K <= k) for K ~ Poisson(v / 255 · c), k < c; beyond, the output is 255.
+        // cdf[v·K + k] = P(X <= k) for X ~ Poisson(v / 255 · c), k < K = ceil(c); beyond, the output is 255.
         const int counts = static_cast<int>(std::ceil(photons));
-        std::vector<std::vector<double>> cdf(256);
+        constexpr int guides = 64;
+        std::vector<double> cdf(256 * static_cast<std::size_t>(counts));
+        std::vector<int> guide(256 * guides);  // guide[v·64 + g] = the first k with cdf > g / 64 (or K)
         for (int v = 0; v < 256; ++v) {
+            double* row = cdf.data() + static_cast<std::size_t>(v) * counts;
             const double lambda = v / 255.0 * photons;
             double p = std::exp(-lambda), sum = 0.0;
             for (int k = 0; k < counts; ++k) {
                 sum += p;
-                cdf[v].push_back(sum);
+                row[k] = sum;
                 p *= lambda / (k + 1);
+            }
+            for (int g = 0, k = 0; g < guides; ++g) {
+                while (k < counts && row[k] <= g / static_cast<double>(guides))
+                    ++k;
+                guide[v * guides + g] = k;
             }
         }
         std::vector<std::uint8_t> level(static_cast<std::size_t>(counts) + 1, 255);
@@ -78,9 +88,12 @@ struct shot_noise
         const std::uint64_t key = detail::stream_key(seed, 0);
         const std::size_t n = src.total() * src.channels();
         for (std::size_t i = 0; i < n; ++i) {
-            const auto& c = cdf[in[i]];
+            const double* row = cdf.data() + static_cast<std::size_t>(in[i]) * counts;
             const double u = detail::uniform_at(key, i);
-            o[i] = level[static_cast<std::size_t>(std::upper_bound(c.begin(), c.end(), u) - c.begin())];
+            int k = guide[in[i] * guides + static_cast<int>(u * guides)];
+            while (k < counts && row[k] <= u)
+                ++k;
+            o[i] = level[static_cast<std::size_t>(k)];
         }
         return out;
     }
