@@ -5,6 +5,7 @@
 // (image, corruption) jobs run in parallel; an output that exists is complete (written under a
 // temporary name and renamed) and is skipped, so an interrupted run resumes.
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <cstdio>
 #include <exception>

@@ -35,11 +35,21 @@ struct gaussian_noise
     {
         detail::check_image(image);
         check_at_least(sigma, 0.0, "sigma");
-        ::cv::Mat x = detail::to_unit(image);
-        ::cv::Mat z(x.size(), x.type());
-        detail::fill_normal(z.ptr<float>(), z.total() * z.channels(), detail::stream_key(seed, 0), 0.0, sigma);
-        x += z;
-        return detail::from_unit(x);
+        // One pass on the 0–255 scale: round(clip(255 x + 255 σ z)).
+        const ::cv::Mat src = image.isContinuous() ? image : image.clone();
+        ::cv::Mat out(src.size(), src.type());
+        const std::uint8_t* in = src.ptr<std::uint8_t>();
+        std::uint8_t* o = out.ptr<std::uint8_t>();
+        const std::uint64_t key = detail::stream_key(seed, 0);
+        const auto scale = static_cast<float>(255.0 * sigma);
+        const std::size_t n = src.total() * src.channels();
+        for (std::size_t k = 0; 2 * k < n; ++k) {
+            const auto [z0, z1] = detail::normal_pair(key, k);
+            o[2 * k] = ::cv::saturate_cast<std::uint8_t>(in[2 * k] + scale * z0);
+            if (2 * k + 1 < n)
+                o[2 * k + 1] = ::cv::saturate_cast<std::uint8_t>(in[2 * k + 1] + scale * z1);
+        }
+        return out;
     }
 };
 
