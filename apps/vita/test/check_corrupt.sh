@@ -41,7 +41,9 @@ run --out "$work/t2" --threads 2 --seed 7 > /dev/null
 diff -r "$work/t1" "$work/t2"
 
 run --out "$work/t3" --threads 2 --seed 8 > /dev/null
-! cmp -s "$work/t1/gaussian_noise/3/a.ppm" "$work/t3/gaussian_noise/3/a.ppm"
+if cmp -s "$work/t1/gaussian_noise/3/a.ppm" "$work/t3/gaussian_noise/3/a.ppm"; then
+    echo "seeds 7 and 8 gave the same Gaussian noise"; exit 1
+fi
 cmp "$work/t1/jpeg_compression/3/a.ppm" "$work/t3/jpeg_compression/3/a.ppm"   # deterministic: no seed
 
 "$vita" corrupt --in "$work/in" --contact-sheet "$work/sheet.png" > /dev/null
