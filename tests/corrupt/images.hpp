@@ -82,6 +82,15 @@ inline double local_contrast(const ::cv::Mat& image)
     return (s[0] + s[1] + s[2] + s[3]) / static_cast<double>(d.total() * d.channels());
 }
 
+/// The share of pixels whose luma (or grey value) is at least 250: the cover of a white overlay.
+inline double white_share(const ::cv::Mat& image)
+{
+    ::cv::Mat grey = image;
+    if (image.channels() == 3)
+        ::cv::cvtColor(image, grey, ::cv::COLOR_BGR2GRAY);
+    return ::cv::countNonZero(grey >= 250) / static_cast<double>(grey.total());
+}
+
 /// Mean over every value.
 inline double mean_value(const ::cv::Mat& image)
 {

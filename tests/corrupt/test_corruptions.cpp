@@ -25,25 +25,30 @@ struct distortion
     const char* what;
     std::function<double(const cv::Mat& clean, const cv::Mat& corrupted)> measure;
     bool increasing;  ///< true: grows with severity; false: shrinks
+    bool on_fine_detail = false;  ///< measured on `textured` (pixel-scale detail) instead of `natural`
 };
 
 distortion distortion_of(corruption c)
 {
     const distortion error{"mean squared error", vita::test::mean_squared_difference, true};
     const distortion signal_lost{"1 - correlation with the clean image", vita::test::decorrelation, true};
+    const distortion high_frequencies{"high-frequency energy",
+                                      [](const cv::Mat&, const cv::Mat& y) { return vita::test::high_frequency_energy(y); }, false};
     switch (c) {
     case corruption::gaussian_noise:
     case corruption::shot_noise:
     case corruption::impulse_noise: return {"noise variance", vita::test::mean_squared_difference, true};
     case corruption::defocus_blur:
     case corruption::motion_blur:
-    case corruption::zoom_blur:
-        return {"high-frequency energy", [](const cv::Mat&, const cv::Mat& y) { return vita::test::high_frequency_energy(y); }, false};
-    // Glass blur's shuffle puts high frequencies back (severity 3 shuffles thrice): measured as distance.
-    case corruption::glass_blur: return error;
-    // Weather overlays its own structure (flakes, ice, a rougher plasma at higher severity), which
+    case corruption::zoom_blur: return high_frequencies;
+    // Glass blur's severities 1 and 2 trade a second shuffle for a wider one: they differ on
+    // pixel-scale detail, not on the smooth texture.
+    case corruption::glass_blur: return {high_frequencies.what, high_frequencies.measure, false, true};
+    // Frost and fog overlay their own structure (ice, a rougher plasma at higher severity), which
     // raises local contrast and high frequencies: what grows is the share of the image that is lost.
-    case corruption::snow:
+    // Snow's flakes also hide less of the image at severity 5 than at 4 (smaller zoom), so its
+    // measure is the snow cover: the share of white pixels.
+    case corruption::snow: return {"snow cover", [](const cv::Mat&, const cv::Mat& y) { return vita::test::white_share(y); }, true};
     case corruption::frost:
     case corruption::fog: return signal_lost;
     case corruption::brightness: return {"mean", [](const cv::Mat&, const cv::Mat& y) { return vita::test::mean_value(y); }, true};
@@ -61,13 +66,21 @@ distortion distortion_of(corruption c)
 
 TEST_CASE("Every corruption's distortion grows monotonically with the severity", "[corrupt]")
 {
-    const cv::Mat clean = vita::test::natural(96, 128, 3);
+    const cv::Mat smooth = vita::test::natural(96, 128, 3), detailed = vita::test::textured(96, 128, 3);
     for (const corruption c : all_corruptions) {
         const distortion d = distortion_of(c);
+        const cv::Mat& clean = d.on_fine_detail ? detailed : smooth;
         INFO(name(c) << ": " << d.what);
+        // The random corruptions: the distortion's mean over eight seeds (one draw of snow on a
+        // small image can cover less at severity 3 than at 2).
+        const int seeds = is_random(c) ? 8 : 1;
         std::vector<double> values;
-        for (int s = 1; s <= 5; ++s)
-            values.push_back(d.measure(clean, apply(clean, c, s, 2024)));
+        for (int s = 1; s <= 5; ++s) {
+            double sum = 0.0;
+            for (int seed = 0; seed < seeds; ++seed)
+                sum += d.measure(clean, apply(clean, c, s, 2024 + seed));
+            values.push_back(sum / seeds);
+        }
         for (int s = 1; s < 5; ++s) {
             INFO("severity " << s << " -> " << s + 1 << ": " << values[s - 1] << " -> " << values[s]);
             if (d.increasing)

@@ -41,14 +41,11 @@ struct gaussian_noise
         const std::uint8_t* in = src.ptr<std::uint8_t>();
         std::uint8_t* o = out.ptr<std::uint8_t>();
         const std::uint64_t key = detail::stream_key(seed, 0);
-        const auto scale = static_cast<float>(255.0 * sigma);
+        const double scale = 255.0 * sigma;
+        const detail::ziggurat_tables& z = detail::ziggurat_tables::get();
         const std::size_t n = src.total() * src.channels();
-        for (std::size_t k = 0; 2 * k < n; ++k) {
-            const auto [z0, z1] = detail::normal_pair(key, k);
-            o[2 * k] = ::cv::saturate_cast<std::uint8_t>(in[2 * k] + scale * z0);
-            if (2 * k + 1 < n)
-                o[2 * k + 1] = ::cv::saturate_cast<std::uint8_t>(in[2 * k + 1] + scale * z1);
-        }
+        for (std::size_t i = 0; i < n; ++i)
+            o[i] = ::cv::saturate_cast<std::uint8_t>(in[i] + scale * detail::normal_at(z, key, i));
         return out;
     }
 };

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <utility>
 
 #include <vita/synth/noise.hpp>
 
@@ -30,35 +29,78 @@ constexpr long integer_from(std::uint32_t bits, long lo, long hi)
     return lo + static_cast<long>((static_cast<std::uint64_t>(bits) * static_cast<std::uint64_t>(hi - lo)) >> 32);
 }
 
-/// Normal deviates 2k and 2k + 1 of the stream `key`, by Marsaglia's polar method:
-/// \f$ (z_{2k}, z_{2k+1}) = (u, v)\sqrt{-2\ln q / q},\ q = u^2 + v^2 \f$ for the first candidate
-/// (u, v) in [−1, 1)² with 0 < q < 1; candidate j is built from the 32-bit halves of element
-/// 4k + j (j < 4), then of `synth::hash(key, k, j)` (G. Marsaglia, T. Bray, SIAM Review 1964).
-inline std::pair<float, float> normal_pair(std::uint64_t key, std::uint64_t k)
+/// The 128-layer ziggurat of the standard normal (G. Marsaglia, W. W. Tsang, "The Ziggurat Method
+/// for Generating Random Variables", J. Statistical Software 5(8), 2000): layer boundaries x_i with
+/// equal areas v = 9.91256303526217e-3, the base strip ending at r = 3.442619855899.
+/// k[i] = the acceptance bound of layer i for a 31-bit magnitude, w[i] = x_i / 2^31, f[i] = e^{-x_i²/2}.
+struct ziggurat_tables
 {
-    float u = 0.0f, v = 0.0f, q = 0.0f;
-    for (std::uint64_t j = 0;; ++j) {
-        const std::uint64_t h = j < 4 ? bits_at(key, 4 * k + j) : synth::hash(key, k, j);
-        u = static_cast<float>(static_cast<std::int64_t>(h >> 32) - 0x80000000ll) * 0x1.0p-31f;
-        v = static_cast<float>(static_cast<std::int64_t>(h & 0xffffffffull) - 0x80000000ll) * 0x1.0p-31f;
-        q = u * u + v * v;
-        if (q > 0.0f && q < 1.0f)
-            break;
+    std::uint32_t k[128];
+    double w[128], f[128];
+
+    ziggurat_tables()
+    {
+        constexpr double m = 2147483648.0, v = 9.91256303526217e-3;
+        double d = 3.442619855899, t = d;
+        const double q = v / std::exp(-0.5 * d * d);
+        k[0] = static_cast<std::uint32_t>(d / q * m);
+        k[1] = 0;
+        w[0] = q / m;
+        w[127] = d / m;
+        f[0] = 1.0;
+        f[127] = std::exp(-0.5 * d * d);
+        for (int i = 126; i >= 1; --i) {
+            d = std::sqrt(-2.0 * std::log(v / d + std::exp(-0.5 * d * d)));
+            k[i + 1] = static_cast<std::uint32_t>(d / t * m);
+            t = d;
+            f[i] = std::exp(-0.5 * d * d);
+            w[i] = d / m;
+        }
     }
-    const float f = std::sqrt(-2.0f * std::log(q) / q);
-    return {u * f, v * f};
+
+    static const ziggurat_tables& get()
+    {
+        static const ziggurat_tables tables;  // immutable once built (thread-safe initialisation)
+        return tables;
+    }
+};
+
+/// Standard normal deviate n of the stream `key` by the ziggurat (see `ziggurat_tables`): the layer
+/// from the low 7 bits and a signed 32-bit value from the high half of element n; outside the
+/// layer's rectangle (about 1.2 % of draws) the wedge or tail test draws from `synth::hash(key, n, j)`,
+/// j = 1, 2, …, and the tail uses Marsaglia's exponential method beyond r.
+inline double normal_at(const ziggurat_tables& z, std::uint64_t key, std::uint64_t n)
+{
+    constexpr double r = 3.442619855899;
+    std::uint64_t h = bits_at(key, n);
+    for (std::uint64_t j = 1;; ++j) {
+        const auto layer = static_cast<int>(h & 127u);
+        const auto value = static_cast<std::int64_t>(h >> 32) - 0x80000000ll;  // in [-2^31, 2^31)
+        const auto magnitude = static_cast<std::uint64_t>(value < 0 ? -value : value);
+        const double x = static_cast<double>(value) * z.w[layer];
+        if (magnitude < z.k[layer])
+            return x;
+        auto uniform = [&] { return (static_cast<double>(synth::hash(key, n, j++) >> 11) + 1.0) * 0x1.0p-53; };  // (0, 1]
+        if (layer == 0) {  // the tail beyond r
+            double tx = 0.0, ty = 0.0;
+            do {
+                tx = -std::log(uniform()) / r;
+                ty = -std::log(uniform());
+            } while (ty + ty < tx * tx);
+            return value > 0 ? r + tx : -r - tx;
+        }
+        if (z.f[layer] + uniform() * (z.f[layer - 1] - z.f[layer]) < std::exp(-0.5 * x * x))
+            return x;
+        h = synth::hash(key, n, j);
+    }
 }
 
-/// Fills `out[0..n)` with mean + stddev · z, z element i of the normal deviates of `key` (`normal_pair`).
+/// Fills `out[0..n)` with mean + stddev · z_i, z_i = `normal_at(key, i)`.
 inline void fill_normal(float* out, std::size_t n, std::uint64_t key, double mean, double stddev)
 {
-    const auto m = static_cast<float>(mean), s = static_cast<float>(stddev);
-    for (std::size_t k = 0; 2 * k < n; ++k) {
-        const auto [z0, z1] = normal_pair(key, k);
-        out[2 * k] = m + s * z0;
-        if (2 * k + 1 < n)
-            out[2 * k + 1] = m + s * z1;
-    }
+    const ziggurat_tables& z = ziggurat_tables::get();
+    for (std::size_t i = 0; i < n; ++i)
+        out[i] = static_cast<float>(mean + stddev * normal_at(z, key, i));
 }
 
 }  // namespace vita::corrupt::detail
