@@ -5,7 +5,7 @@
 #    report whose values lie in [0, 1] for every test split;
 # 2. a run stopped by --max-steps and resumed ends with the same last.pt, byte for byte, as the
 #    uninterrupted run; so does a run killed with SIGKILL mid-epoch and resumed (one thread);
-# 3. two processes (--nproc-per-node 2, Gloo) end with the single-process weights within 1e-5;
+# 3. two processes (--nproc-per-node 2, Gloo) end with the single-process weights within 1e-4;
 # 4. broken data (a corrupt image) fails before training with the file named.
 set -euo pipefail
 vita=$1
@@ -74,12 +74,13 @@ if grep -q "done in" "$work/killed.log"; then echo "the run ended before it was 
 cmp "$work/straight/last.pt" "$work/killed/last.pt"
 
 # Two processes (Gloo on loopback, each a strided shard of the global batch, gradients averaged):
-# the same weights as the single-process run within 1e-5, and only rank 0 writes.
+# the same weights and AdamW moments as the single-process run within 1e-4 (the gradients differ
+# only in summation order; AdamW's division by sqrt(v) magnifies that in weights whose gradient is
+# nearly 0: 7e-5 after 6 steps here; plain SGD stays within 3e-8, tests/distributed).
 train "$work/data" "$work/ddp" --nproc-per-node 2 > "$work/ddp.log"
 grep -q "rank 0 of 2 (gloo)" "$work/ddp.log"
 python3 - "$work/run/last.pt" "$work/ddp/last.pt" <<'PY'
-import sys, zipfile
-import numpy as np
+import array, math, sys, zipfile
 a, b = zipfile.ZipFile(sys.argv[1]), zipfile.ZipFile(sys.argv[2])
 records = lambda z: {n.split("/", 1)[1]: z.read(n) for n in z.namelist() if "/data/" in n}
 ra, rb = records(a), records(b)
@@ -87,10 +88,10 @@ assert ra.keys() == rb.keys()
 worst = 0.0
 for k in ra:
     if len(ra[k]) % 4 == 0 and len(ra[k]) == len(rb[k]):
-        x, y = np.frombuffer(ra[k], np.float32), np.frombuffer(rb[k], np.float32)
-        if np.all(np.isfinite(x)) and x.size:
-            worst = max(worst, float(np.max(np.abs(x - y))))
-assert worst < 1e-5, worst
+        x, y = array.array("f", ra[k]), array.array("f", rb[k])
+        if all(math.isfinite(v) for v in x):
+            worst = max([worst] + [abs(u - v) for u, v in zip(x, y)])
+assert worst < 1e-4, worst  # float summation order, amplified by AdamW's normalisation (SGD: ~3e-8, tests/distributed)
 print("2 processes vs 1: largest difference", worst)
 PY
 
