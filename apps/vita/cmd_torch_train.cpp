@@ -475,7 +475,7 @@ void add_train(CLI::App& parent)
     cmd->add_option("--train-split", run->train_split, "the training split")->capture_default_str();
     cmd->add_option("--val-split", run->val_split, "the validation split ('none': no validation)")->capture_default_str();
     cmd->add_option("--label-encoding", run->data.label_encoding,
-                    "plain folders: label PNG values, 0-1, 0-255 or a class-map JSON file")
+                    "plain folders: label PNG values: binary_0_1, binary_0_255 or a class-map JSON file (as vita data check --labels)")
         ->capture_default_str();
     cmd->add_option("--depth-kind", run->data.depth_kind, "plain folders: the teacher depth's kind")
         ->capture_default_str()

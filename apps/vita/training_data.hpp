@@ -38,7 +38,7 @@ namespace vita::app {
 struct data_source
 {
     std::filesystem::path root;
-    std::string label_encoding = "0-255";  ///< plain folders: 0-1, 0-255 or a class-map file
+    std::string label_encoding = "binary_0_255";  ///< plain folders: binary_0_1, binary_0_255 or a class-map file
     std::string depth_kind = "inverse_depth";  ///< plain folders: inverse_depth or depth
 
     bool is_synth() const { return std::filesystem::exists(root / "manifest.json"); }
@@ -52,8 +52,8 @@ inline std::unique_ptr<data::dataset> open_split(const data_source& src, const s
         throw argument_error("argument '--data' is '" + src.root.string() + "', which is not a folder");
     if (src.is_synth())
         return data::open_synth_split(src.root, split, evaluation ? data::synth_label::eval : data::synth_label::train);
-    auto encoding = src.label_encoding == "0-1"     ? data::label_encoding::binary_0_1()
-                    : src.label_encoding == "0-255" ? data::label_encoding::binary_0_255()
+    auto encoding = src.label_encoding == "binary_0_1"     ? data::label_encoding::binary_0_1()
+                    : src.label_encoding == "binary_0_255" ? data::label_encoding::binary_0_255()
                                                     : data::label_encoding::class_map_file(src.label_encoding);
     const auto kind = src.depth_kind == "depth" ? geometry::depth_kind::depth : geometry::depth_kind::inverse_depth;
     return data::open_folder(src.root / split, data::folder_options{std::move(encoding), kind, split});
@@ -136,13 +136,15 @@ struct evaluated_image
 
 /// Evaluates `model` on every sample of `d` (resized to the model's input), accumulating T and P
 /// against the labels; calls `keep` for the first `keep_first` images (qualitative panels).
-/// With `subset` (dataset indices), only those samples are evaluated (a rank's share).
+/// With `subset` (dataset indices), only those samples are evaluated (a rank's share);
+/// `image_transform` replaces each sample's image first (the corruptions of `vita eval --corruptions`).
 inline metrics::domain_scores evaluate_dataset(nn::vita_model::VitaModel& model, const nn::vita_model::VitaConfig& config,
                                                const data::dataset& d, torch::Device device, std::size_t batch_size,
                                                unsigned workers, bool show_progress,
                                                std::size_t keep_first = 0,
                                                const std::function<void(evaluated_image)>& keep = {},
-                                               const std::vector<std::size_t>* subset = nullptr)
+                                               const std::vector<std::size_t>* subset = nullptr,
+                                               const std::function<::cv::Mat(const data::sample&)>& image_transform = {})
 {
     torch::NoGradGuard no_grad;
     model->eval();
@@ -152,7 +154,13 @@ inline metrics::domain_scores evaluate_dataset(nn::vita_model::VitaModel& model,
     lo.workers = workers;
     lo.shuffle = false;
     lo.drop_last = false;
-    data::loader load(d, lo, [s](const data::sample& x, std::uint64_t) { return data::resize_to(x, s); });
+    data::loader load(d, lo, [s, &image_transform](const data::sample& x, std::uint64_t) {
+        if (!image_transform)
+            return data::resize_to(x, s);
+        auto changed = x;
+        changed.image = image_transform(x);  // at the data's resolution, before the resize
+        return data::resize_to(changed, s);
+    });
     if (subset)
         load.start_epoch(*subset, 0);
     else

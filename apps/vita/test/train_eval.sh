@@ -52,6 +52,22 @@ print("report ok:", {k: round(v["iou"], 3) for k, v in r["domains"].items()})
 PY
 test -s "$work/eval/report.md" && test -s "$work/eval/pr_curves.png" && ls "$work/eval/panels" | grep -q png
 
+# On-the-fly corruptions: a domain "test-C" averaging the corruption-severity pairs, each pair reported.
+"$vita" eval --model "$work/run/best.pt" --data "$work/data" --split test --out "$work/eval-c" --threads 1 --workers 1 \
+  --panels 0 --corruptions gaussian_noise,contrast --severities 1,5
+test -s "$work/eval-c/corruptions.md" && test -s "$work/eval-c/corruption_severity.png"
+python3 - "$work/eval-c/report.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+c, pairs = r["domains"]["test-C"], r["corruptions"]["test"]
+assert c["pairs"] == 4 and set(pairs) == {"gaussian_noise", "contrast"}, r["corruptions"]
+values = [pairs[n][k]["iou"] for n in pairs for k in ("1", "5")]
+assert abs(c["iou"] - sum(values) / 4) < 1e-12, (c["iou"], values)
+# the corrupted images reach the model: the semantic AP under the strongest contrast loss differs
+assert pairs["contrast"]["5"] != pairs["contrast"]["1"], pairs["contrast"]
+print("corruptions ok:", c["iou"])
+PY
+
 # Stopped by --max-steps, resumed: the same weights and optimiser state as the straight run.
 train "$work/data" "$work/stopped" --max-steps 3 >/dev/null
 "$vita" train --out "$work/stopped" --data "$work/data" --resume --max-steps 0 --threads 1 --workers 1 >/dev/null
