@@ -37,7 +37,7 @@
 #include <vita/nn/distributed/gradient_reducer.hpp>
 #include <vita/nn/distributed/launch_environment.hpp>
 #include <vita/nn/training/checkpoint.hpp>
-#include <vita/nn/training/samples.hpp>
+#include <vita/nn/training/samples_opencv.hpp>
 #include <vita/nn/training/trainer.hpp>
 #include <vita/nn/vita_model/checkpoint.hpp>
 #include <vita/nn/vita_model/config.hpp>

@@ -23,7 +23,7 @@
 #include <vita/data/pseudo_label_cache.hpp>
 #include <vita/data/synth_split.hpp>
 #include <vita/metrics/domain_evaluation.hpp>
-#include <vita/nn/training/samples.hpp>
+#include <vita/nn/training/samples_opencv.hpp>
 #include <vita/nn/vita_model/config.hpp>
 #include <vita/nn/vita_model/inference.hpp>
 #include <vita/nn/vita_model/vita_model.hpp>
