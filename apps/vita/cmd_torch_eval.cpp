@@ -143,14 +143,7 @@ void evaluate(const eval_run& run)
 {
     if (run.threads > 0)
         at::set_num_threads(run.threads);
-    torch::Device device(torch::kCPU);
-    try {
-        device = torch::Device(run.device);
-    } catch (const std::exception&) {
-        throw CLI::ValidationError("--device", "'" + run.device + "' is not a device (cpu, cuda, cuda:0, …)");
-    }
-    if (device.is_cuda() && !torch::cuda::is_available())
-        throw argument_error("argument '--device' is '" + run.device + "' but this LibTorch sees no CUDA device");
+    const auto device = parse_device(run.device);
     auto [config, model] = vn::load_vita_model(run.model);
     model->to(device);
     const auto splits = run.splits.empty() ? test_splits(run.data) : run.splits;

@@ -81,19 +81,6 @@ struct train_run
 std::atomic<bool> interrupted{false};
 extern "C" void on_interrupt(int) { interrupted = true; }
 
-torch::Device parse_device(const std::string& name)
-{
-    torch::Device d(torch::kCPU);
-    try {
-        d = torch::Device(name);
-    } catch (const std::exception&) {
-        throw CLI::ValidationError("--device", "'" + name + "' is not a device (cpu, cuda, cuda:0, …)");
-    }
-    if (d.is_cuda() && !torch::cuda::is_available())
-        throw argument_error("argument '--device' is '" + name + "' but this LibTorch sees no CUDA device");
-    return d;
-}
-
 std::string duration(double s)
 {
     char buf[32];

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
 #include <torch/torch.h>
 
@@ -32,6 +33,21 @@
 #include "progress.hpp"
 
 namespace vita::app {
+
+/// The `--device` value as a torch device; a usage error for a malformed name, a vita error for
+/// CUDA where this LibTorch has none.
+inline torch::Device parse_device(const std::string& name)
+{
+    torch::Device d(torch::kCPU);
+    try {
+        d = torch::Device(name);
+    } catch (const std::exception&) {
+        throw CLI::ValidationError("--device", "'" + name + "' is not a device (cpu, cuda, cuda:0, …)");
+    }
+    if (d.is_cuda() && !torch::cuda::is_available())
+        throw argument_error("argument '--device' is '" + name + "' but this LibTorch sees no CUDA device");
+    return d;
+}
 
 /// Where the samples come from: `root` in the `vita synth` layout (it has a manifest.json) or
 /// a plain folder with one sub-folder per split (images/, labels/, depth/).
