@@ -170,6 +170,42 @@ TEST_CASE("a frozen encoder stays unchanged while the heads train", "[nn][traini
     CHECK_FALSE(torch::equal(trainer.model()->semantic_tokens->weight, head_before));
 }
 
+TEST_CASE("aMCL's temperature anneals by epoch as the options say, and the step uses it", "[nn][training]")
+{
+    at::set_num_threads(1);
+    torch::manual_seed(6);
+    auto config = vita::test::micro_config("a2-su");
+    config.loss.strategy = vita::nn::vita_model::semantic_strategy::amcl;
+    config.loss.amcl_temperature = 2.0;
+    auto o = fast_options();
+    o.epochs = 6;
+    o.amcl_temperature_decay = 0.5;
+    o.amcl_temperature_floor = 0.1;
+    vt::Trainer trainer(vita::nn::vita_model::VitaModel(config.model), config, o, 10);
+    // T(e) = max(floor, T0 · decay^e)
+    CHECK(trainer.loss_of_epoch(0).amcl_temperature == 2.0);
+    CHECK(trainer.loss_of_epoch(3).amcl_temperature == Approx(0.25));
+    CHECK(trainer.loss_of_epoch(5).amcl_temperature == Approx(0.1));  // 0.0625 floored
+    CHECK(trainer.config().loss.amcl_temperature == 2.0);             // the configuration keeps T0
+
+    for (int e = 0; e < 3; ++e)
+        trainer.end_epoch();
+    const auto batch = fixed_batch(2, 8);
+    trainer.model()->train();
+    const auto out = trainer.model()->forward(batch.image);
+    auto at_epoch_3 = config.loss;
+    at_epoch_3.amcl_temperature = 0.25;
+    const double expected = at_epoch_3(out, batch.targets).total.item<double>();
+    const double unannealed = config.loss(out, batch.targets).total.item<double>();
+    REQUIRE(std::abs(expected - unannealed) > 1e-4);  // the temperature matters on this batch
+    CHECK(trainer.step({batch}).total == Approx(expected).epsilon(1e-5));
+
+    // Other strategies ignore the schedule.
+    auto pdt = vita::test::micro_config("a2-su");
+    vt::Trainer plain(vita::nn::vita_model::VitaModel(pdt.model), pdt, o, 10);
+    CHECK(plain.loss_of_epoch(4).amcl_temperature == pdt.loss.amcl_temperature);
+}
+
 TEST_CASE("accumulating two half batches gives the gradient of the whole batch", "[nn][training]")
 {
     at::set_num_threads(1);

@@ -50,10 +50,14 @@ TEST_CASE("training options: the paper's defaults, a key/value round trip, stric
     o.lr_geometric = 1.0 / 3.0;
     o.seed = 12345678901234ULL;
     o.arithmetic = vita::train::precision::bfloat16;
+    o.amcl_temperature_decay = 0.8;
+    o.amcl_temperature_floor = 0.05;
     const auto kv = vita::train::to_key_values(o);
     const auto back = vita::train::train_options_from_key_values(kv, "test");
     CHECK(vita::train::to_key_values(back) == kv);
     CHECK(back.lr_geometric == o.lr_geometric);
+    CHECK(back.amcl_temperature_decay == 0.8);
+    CHECK(back.amcl_temperature_floor == 0.05);
 
     using kvs = std::vector<std::pair<std::string, std::string>>;
     const auto read = [](kvs kv) { return vita::train::train_options_from_key_values(kv, "config 'x.yaml'"); };
@@ -65,5 +69,9 @@ TEST_CASE("training options: the paper's defaults, a key/value round trip, stric
     CHECK_THROWS_WITH(read({{"train.lr.encoder", "-1"}}), Contains("'train.lr.encoder'"));
     CHECK_THROWS_WITH(read({{"train.seed", "-3"}}), Contains("'train.seed'"));
     CHECK_THROWS_WITH(read({{"train.precision", "fp8"}}), Contains("'train.precision'"));
+    CHECK(read({{"train.amcl_temperature_decay", "0.7"}}).amcl_temperature_decay == 0.7);
+    CHECK_THROWS_WITH(read({{"train.amcl_temperature_decay", "0"}}), Contains("'train.amcl_temperature_decay'"));
+    CHECK_THROWS_WITH(read({{"train.amcl_temperature_decay", "1.5"}}), Contains("'train.amcl_temperature_decay'"));
+    CHECK_THROWS_WITH(read({{"train.amcl_temperature_floor", "-1"}}), Contains("'train.amcl_temperature_floor'"));
     CHECK_THROWS_WITH(read({{"train.epochs", "2"}, {"train.epochs", "3"}}), Contains("given twice"));
 }

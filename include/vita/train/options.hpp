@@ -50,6 +50,11 @@ struct train_options
     std::int64_t log_every = 10;       ///< optimiser steps per progress line
     std::int64_t checkpoint_every = 0; ///< optimiser steps between mid-epoch checkpoints (0: end of epoch only)
     precision arithmetic = precision::automatic;
+    /// aMCL's annealing (models with `strategy: amcl`): the temperature of epoch e is
+    /// T(e) = max(floor, T₀ · decay^e) with T₀ the model's `amcl_temperature`
+    /// (<vita/strategy/schedule/exponential.hpp>); decay ∈ (0, 1], 1 (the default) keeps T₀.
+    double amcl_temperature_decay = 1.0;
+    double amcl_temperature_floor = 1e-3;  ///< ≥ 0
 
     /// Throws `vita::argument_error` naming `source` and the key of the first impossible value.
     void validate(const std::string& source = "the training options") const
@@ -84,6 +89,10 @@ struct train_options
             fail("log_every", "must be >= 1");
         if (checkpoint_every < 0)
             fail("checkpoint_every", "must be >= 0");
+        if (!(amcl_temperature_decay > 0 && amcl_temperature_decay <= 1))
+            fail("amcl_temperature_decay", "must be in (0, 1]");
+        if (!(amcl_temperature_floor >= 0))
+            fail("amcl_temperature_floor", "must be >= 0");
     }
 };
 
@@ -128,6 +137,8 @@ inline std::vector<std::pair<std::string, std::string>> to_key_values(const trai
             {"train.seed", std::to_string(o.seed)},
             {"train.log_every", std::to_string(o.log_every)},
             {"train.checkpoint_every", std::to_string(o.checkpoint_every)},
+            {"train.amcl_temperature_decay", format_number(o.amcl_temperature_decay)},
+            {"train.amcl_temperature_floor", format_number(o.amcl_temperature_floor)},
             {"train.precision", arithmetic}};
 }
 
@@ -180,6 +191,8 @@ inline train_options train_options_from_key_values(const std::vector<std::pair<s
         else if (k == "seed") parse(key, v, base.seed);
         else if (k == "log_every") parse(key, v, base.log_every);
         else if (k == "checkpoint_every") parse(key, v, base.checkpoint_every);
+        else if (k == "amcl_temperature_decay") parse(key, v, base.amcl_temperature_decay);
+        else if (k == "amcl_temperature_floor") parse(key, v, base.amcl_temperature_floor);
         else if (k == "precision") {
             bool found = false;
             for (const auto& [p, n] : detail::precision_names)

@@ -22,6 +22,7 @@
 #include <vita/nn/vita_model/config.hpp>
 #include <vita/nn/vita_model/loss.hpp>
 #include <vita/nn/vita_model/vita_model.hpp>
+#include <vita/strategy/schedule/exponential.hpp>
 #include <vita/train/cosine_schedule.hpp>
 #include <vita/train/options.hpp>
 
@@ -101,6 +102,7 @@ public:
         optimizer_.zero_grad();
         StepReport r;
         const double n = static_cast<double>(micro_batches.size());
+        const auto loss = loss_of_epoch(progress_.epoch);
         for (const auto& b : micro_batches) {
             vita_model::VitaOutput out;
             {
@@ -117,7 +119,7 @@ public:
             check_finite_output(out.semantic_logits, "semantic logits");
             check_finite_output(out.geometric_logits, "geometric logits");
             check_finite_output(out.aux_depth, "auxiliary depth");
-            const auto terms = config_.loss(out, b.targets);
+            const auto terms = loss(out, b.targets);
             check_finite_term(terms.total, "total");
             check_finite_term(terms.semantic, "L_sem");
             check_finite_term(terms.geometric, "L_geo");
@@ -165,6 +167,18 @@ public:
         return progress_.epoch >= options_.epochs || (options_.max_steps > 0 && progress_.step >= options_.max_steps);
     }
 
+    /// The configuration's loss as used in `epoch`: with the aMCL strategy, its temperature
+    /// annealed as `train_options::amcl_temperature_decay` says; otherwise the loss itself.
+    vita_model::VitaLoss loss_of_epoch(std::int64_t epoch) const
+    {
+        auto loss = config_.loss;
+        if (loss.strategy == vita_model::semantic_strategy::amcl)
+            loss.amcl_temperature = ::vita::strategy::schedule::exponential{
+                config_.loss.amcl_temperature, options_.amcl_temperature_decay,
+                options_.amcl_temperature_floor}(static_cast<double>(epoch));
+        return loss;
+    }
+
     vita_model::VitaModel& model() { return model_; }
     const vita_model::VitaConfig& config() const { return config_; }
     const ::vita::train::train_options& options() const { return options_; }
@@ -201,10 +215,15 @@ private:
             for (const auto& p : g.params)
                 if (p.grad().defined())
                     grads.push_back(p.grad());
-        double sum = 0;
+        if (grads.empty())
+            return 0.0;
+        // The squared norms stay on the device and are summed there in double: one host
+        // synchronisation per step, not one per parameter tensor.
+        std::vector<torch::Tensor> squares;
+        squares.reserve(grads.size());
         for (const auto& g : grads)
-            sum += g.to(torch::kFloat64).pow(2).sum().item<double>();
-        const double norm = std::sqrt(sum);
+            squares.push_back(g.to(torch::kFloat64).pow(2).sum());
+        const double norm = std::sqrt(torch::stack(squares).sum().item<double>());
         if (options_.grad_clip > 0 && norm > options_.grad_clip && std::isfinite(norm)) {
             torch::NoGradGuard no_grad;
             const double scale = options_.grad_clip / (norm + 1e-6);  // torch.nn.utils.clip_grad_norm_'s rule
