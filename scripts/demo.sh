@@ -7,9 +7,11 @@
 #   2. `vita train` trains A1-A5 (the -cpu presets at the scale of examples/ablations/synthetic-cpu.yaml)
 #      from random initialisation; the geometric variants compute their pseudo-labels once;
 #   3. `vita eval` evaluates each on the test splits against the geometry-aware evaluation labels;
-#   4. scripts/ablation_table.py prints Table III (mean over the test domains) and the per-domain table.
+#   4. Fig. 4: A2 trained again with WTA and with aMCL instead of PDT; `vita diversity` draws the
+#      three models' token and variance maps and prints the variance near label boundaries;
+#   5. scripts/ablation_table.py prints Table III (mean over the test domains) and the per-domain table.
 # Output: build/demo-ablation/ (data/, runs/<variant>/{best.pt,metrics.jsonl,loss_curves.png,eval/},
-# table.md). Environment: VITA_DEMO_SCENES (default 200), VITA_DEMO_EPOCHS (default 10),
+# runs-fig4/{wta,amcl}/, diversity/, table.md). Environment: VITA_DEMO_SCENES (default 200), VITA_DEMO_EPOCHS (default 10),
 # VITA_DEMO_SEED (default 3), VITA_JOBS. The geometry-only demo of earlier versions is
 # `vita synth --out DIR --evaluate`.
 set -euo pipefail
@@ -42,5 +44,16 @@ for variant in a1-genie a2-su a3-gd a4-su-gd a5-vita; do
   "$vita" eval --model "$out/runs/$variant/best.pt" --data "$out/data" --out "$out/runs/$variant/eval" \
     --threads "$(nproc)" --workers 1 --panels 2
 done
+# Fig. 4: the same three-token model (A2) trained with WTA and with aMCL instead of PDT, same data
+# and seed, against PDT's A2: token maps, variance maps, and the variance near label boundaries.
+for strategy in wta amcl; do
+  echo "=== demo: fig4-$strategy (A2 with $strategy instead of PDT)"
+  "$vita" train --config a2-su-cpu --config "$root/examples/ablations/synthetic-cpu.yaml" \
+    --config "$root/examples/ablations/diversity-$strategy.yaml" \
+    --data "$out/data" --out "$out/runs-fig4/$strategy" --epochs "${VITA_DEMO_EPOCHS:-10}" --threads "$(nproc)" --workers 1
+done
+"$vita" diversity --model PDT="$out/runs/a2-su/best.pt" --model WTA="$out/runs-fig4/wta/best.pt" \
+  --model aMCL="$out/runs-fig4/amcl/best.pt" --data "$out/data" --split test --out "$out/diversity" \
+  --threads "$(nproc)" --workers 1
 python3 "$root/scripts/ablation_table.py" "$out/runs" | tee "$out/table.md"
 echo "demo: the ablation on the synthetic world took $((SECONDS - started)) s after the build; results in $out"

@@ -49,7 +49,7 @@ if(VITA_BUILD_TESTS)
   set(_cli $<TARGET_FILE:vita_cli>)
   set(_work ${CMAKE_CURRENT_BINARY_DIR}/cli-test)
   add_test(NAME "cli: every subcommand has --help"
-    COMMAND bash -c "set -e; ${_cli} --help; for c in corrupt data 'data check' pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2> $<$<BOOL:${VITA_HAS_TORCH}>:model> $<$<BOOL:${VITA_HAS_TORCH}>:infer> $<$<BOOL:${VITA_HAS_TORCH}>:train> $<$<BOOL:${VITA_HAS_TORCH}>:eval>; do ${_cli} $c --help > /dev/null; done")
+    COMMAND bash -c "set -e; ${_cli} --help; for c in corrupt data 'data check' pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2> $<$<BOOL:${VITA_HAS_TORCH}>:model> $<$<BOOL:${VITA_HAS_TORCH}>:infer> $<$<BOOL:${VITA_HAS_TORCH}>:train> $<$<BOOL:${VITA_HAS_TORCH}>:eval> $<$<BOOL:${VITA_HAS_TORCH}>:diversity>; do ${_cli} $c --help > /dev/null; done")
   add_test(NAME "cli: usage errors exit with status 2 and one line on stderr"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/usage_errors.sh ${_cli} ${_work}-usage
             $<BOOL:${VITA_HAS_TORCH}> $<BOOL:${_vita_cli_yaml}>)

@@ -143,6 +143,26 @@ inline torch::Tensor labels_of(const std::vector<data::sample>& batch)
     return torch::stack(labels);
 }
 
+/// The samples of `d` in order, in batches, resized to the model's input `size`; `image_transform`
+/// (when set) replaces each image first, at the data's resolution (`vita eval --corruptions`).
+/// Call `start_epoch` on the result.
+inline data::loader evaluation_loader(const data::dataset& d, int size, std::size_t batch_size, unsigned workers,
+                                      const std::function<::cv::Mat(const data::sample&)>& image_transform = {})
+{
+    data::loader_options lo;
+    lo.batch_size = batch_size;
+    lo.workers = workers;
+    lo.shuffle = false;
+    lo.drop_last = false;
+    return data::loader(d, lo, [size, image_transform](const data::sample& x, std::uint64_t) {
+        if (!image_transform)
+            return data::resize_to(x, size);
+        auto changed = x;
+        changed.image = image_transform(x);
+        return data::resize_to(changed, size);
+    });
+}
+
 /// What one evaluated image looked like (for the qualitative panels).
 struct evaluated_image
 {
@@ -165,18 +185,7 @@ inline metrics::domain_scores evaluate_dataset(nn::vita_model::VitaModel& model,
     torch::NoGradGuard no_grad;
     model->eval();
     const int s = static_cast<int>(config.model.image_size());
-    data::loader_options lo;
-    lo.batch_size = batch_size;
-    lo.workers = workers;
-    lo.shuffle = false;
-    lo.drop_last = false;
-    data::loader load(d, lo, [s, &image_transform](const data::sample& x, std::uint64_t) {
-        if (!image_transform)
-            return data::resize_to(x, s);
-        auto changed = x;
-        changed.image = image_transform(x);  // at the data's resolution, before the resize
-        return data::resize_to(changed, s);
-    });
+    auto load = evaluation_loader(d, s, batch_size, workers, image_transform);
     if (subset)
         load.start_epoch(*subset, 0);
     else

@@ -4,10 +4,12 @@
 # 1. a run writes best.pt, last.pt, run.json, metrics.jsonl, loss_curves.png; `vita eval` writes a
 #    report whose values lie in [0, 1] for every test split;
 # 2. a run stopped by --max-steps and resumed ends with the same last.pt, byte for byte, as the
-#    uninterrupted run; so does a run killed with SIGKILL mid-epoch and resumed (one thread);
+#    uninterrupted run; so does a run killed with SIGKILL mid-epoch and resumed (one thread), and
+#    one stopped by SIGINT (Ctrl-C: exit status 130 after writing last.pt);
 # 3. two processes (--nproc-per-node 2, Gloo) end with the single-process weights within 5e-4,
 #    also when stopped and resumed as one process;
-# 4. broken data (a corrupt image) fails before training with the file named.
+# 4. broken data (a corrupt image) fails before training with the file named;
+# 5. `vita diversity` compares two strategies' token and variance maps and refuses a one-token model.
 set -euo pipefail
 vita=$1
 work=$2
@@ -69,6 +71,36 @@ assert pairs["contrast"]["5"] != pairs["contrast"]["1"], pairs["contrast"]
 print("corruptions ok:", c["iou"])
 PY
 
+# Fig. 4 (vita diversity): the PDT run against the same model trained 2 steps with WTA over SAM2's
+# mask loss; both see the same labels, so the band and elsewhere pixel counts agree; a model with
+# one semantic token is refused by name.
+examples=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../../examples/ablations" && pwd)
+train "$work/data" "$work/wta" --config "$examples/diversity-wta.yaml" --max-steps 2 >/dev/null
+"$vita" diversity --model PDT="$work/run/best.pt" --model WTA="$work/wta/last.pt" --data "$work/data" --split test \
+  --out "$work/diversity" --images 1 --band 2 --threads 1 --workers 1 | tee "$work/diversity.log"
+ls "$work/diversity" | grep -q "^diversity_.*png$" && test -s "$work/diversity/diversity.md"
+python3 - "$work/diversity/diversity.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["split"] == "test" and r["band_width"] == 2 and [m["name"] for m in r["models"]] == ["PDT", "WTA"], r
+a, b = r["models"]
+assert a["band_pixels"] == b["band_pixels"] > 0 and a["elsewhere_pixels"] == b["elsewhere_pixels"] > 0
+for m in r["models"]:
+    assert m["tokens"] == 3 and len(m["token_mean"]) == 3 and all(0 <= v <= 1 for v in m["token_mean"]), m
+    assert 0 <= m["variance_band"] <= 0.25 and 0 <= m["variance_elsewhere"] <= 0.25, m
+    assert m["ratio"] is None or abs(m["ratio"] - m["variance_band"] / m["variance_elsewhere"]) < 1e-9, m
+# the two strategies trained different weights: different variance
+assert a["variance_band"] != b["variance_band"], (a, b)
+print("diversity ok")
+PY
+"$vita" train --config a1-genie-cpu --config "$work/micro.yaml" --data "$work/data" --out "$work/one-token" \
+  --max-steps 1 --threads 1 --workers 1 >/dev/null
+if "$vita" diversity --model PDT="$work/run/best.pt" --model A1="$work/one-token/last.pt" --data "$work/data" \
+  --split test --out "$work/diversity-a1" 2> "$work/diversity-a1.err"; then
+  echo "a one-token model was accepted" >&2; exit 1
+fi
+grep -q "A1 (.*) has 1 semantic token" "$work/diversity-a1.err"
+
 # Stopped by --max-steps, resumed: the same weights and optimiser state as the straight run.
 train "$work/data" "$work/stopped" --max-steps 3 >/dev/null
 "$vita" train --out "$work/stopped" --data "$work/data" --resume --max-steps 0 --threads 1 --workers 1 >/dev/null
@@ -89,6 +121,25 @@ wait "$pid" 2>/dev/null || true
 if grep -q "done in" "$work/killed.log"; then echo "the run ended before it was killed" >&2; exit 1; fi
 "$vita" train --out "$work/killed" --data "$work/data" --resume --threads 1 --workers 1 >/dev/null
 cmp "$work/straight/last.pt" "$work/killed/last.pt"
+
+# Ctrl-C (SIGINT) mid-epoch: a checkpoint at the step boundary, exit status 130, and --resume ends
+# with the straight run's last.pt.
+"$vita" train --config a5-vita-cpu --config "$work/micro.yaml" --config "$work/kill.yaml" --data "$work/data" \
+  --out "$work/interrupted" --threads 1 --workers 1 > "$work/interrupted.log" &
+pid=$!
+for _ in $(seq 1200); do
+  grep -q " step 5/" "$work/interrupted.log" 2>/dev/null && break
+  sleep 0.05
+done
+kill -INT "$pid"
+set +e
+wait "$pid"
+rc=$?
+set -e
+if [ "$rc" -ne 130 ]; then echo "SIGINT: exit status $rc, expected 130" >&2; cat "$work/interrupted.log" >&2; exit 1; fi
+grep -q "interrupted at step" "$work/interrupted.log"
+"$vita" train --out "$work/interrupted" --data "$work/data" --resume --threads 1 --workers 1 >/dev/null
+cmp "$work/straight/last.pt" "$work/interrupted/last.pt"
 
 # Two processes (Gloo on loopback, each a strided shard of the global batch, gradients averaged):
 # the same weights and AdamW moments as the single-process run within 5e-4 (the gradients differ
