@@ -71,6 +71,15 @@ if(VITA_BUILD_TESTS)
     set_tests_properties("cli: train and eval end to end, resume after a stop and after SIGKILL, broken data named"
       PROPERTIES TIMEOUT 900 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
   endif()
+  # vita sam2 encode / predict on a checkpoint saved by python3-torch, checked against the library
+  # by vita_torch_tests' hidden case [sam2_cli] (test/sam2_cli.sh; 77 = no torch in /usr/bin/python3)
+  if(VITA_HAS_TORCH AND TARGET vita_torch_tests)
+    add_test(NAME "cli: sam2 encode and predict write what the library computes from the checkpoint"
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/sam2_cli.sh ${_cli} $<TARGET_FILE:vita_torch_tests>
+              ${_work}-sam2 ${PROJECT_SOURCE_DIR}/tests/data/sam2)
+    set_tests_properties("cli: sam2 encode and predict write what the library computes from the checkpoint"
+      PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+  endif()
   add_test(NAME "cli: corrupt writes the ImageNet-C layout, resumably and the same for any thread count"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/check_corrupt.sh ${_cli} ${_work}-corrupt)
 endif()
