@@ -1,7 +1,9 @@
 // Geometric pseudo-labels (ViTA Sec. III-E) on one 512x512 image, one core: the plane fit, the
 // per-pixel pass (everything else: inverse depth, median, points, normals, both risks) and the
 // whole call; baseline in the same run: bench/bench_geometry.py, a vectorised NumPy version of
-// the same equations, run by /usr/bin/python3 (rows skipped when numpy is absent).
+// the same equations in float32 with the plane from the 3x3 scatter matrix and eigh (BM_numpy_*;
+// BM_numpy_svd64_* is its former float64 full-SVD version), run by /usr/bin/python3 with BLAS on
+// one thread (rows skipped when numpy is absent).
 // Results and commands: docs/performance.md, "Geometric pseudo-labels".
 #include <benchmark/benchmark.h>
 
@@ -12,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include <vita/core/isa.hpp>
 #include <vita/core/memory.hpp>
 #include <vita/geometry/pseudo_labels.hpp>
 #include <vita/io/npy.hpp>
@@ -88,7 +91,7 @@ void BM_pseudo_labels_plane_fit(benchmark::State& state)
         benchmark::DoNotOptimize(geo::least_squares{}(points));
 }
 
-/// The NumPy baseline's best-of-20 times (ms) by name, or nothing when numpy cannot be run.
+/// The NumPy baseline's median-of-20 CPU times (ms) by name, or nothing when numpy cannot be run.
 const std::optional<std::map<std::string, double>>& numpy_times()
 {
     static const std::optional<std::map<std::string, double>> times = []() -> std::optional<std::map<std::string, double>> {
@@ -109,9 +112,9 @@ const std::optional<std::map<std::string, double>>& numpy_times()
         std::map<std::string, double> out;
         char name[64];
         double ms;
-        while (std::fscanf(pipe, " %63[a-z_]=%lf", name, &ms) == 2)
+        while (std::fscanf(pipe, " %63[a-z0-9_]=%lf", name, &ms) == 2)
             out[name] = ms;
-        if (pclose(pipe) != 0 || out.size() != 3)
+        if (pclose(pipe) != 0 || out.size() != 6)
             return std::nullopt;
         return out;
     }();
@@ -132,21 +135,30 @@ void numpy_row(benchmark::State& state, const char* key)
 void BM_numpy_total(benchmark::State& state) { numpy_row(state, "total_ms"); }
 void BM_numpy_per_pixel(benchmark::State& state) { numpy_row(state, "per_pixel_ms"); }
 void BM_numpy_plane_fit(benchmark::State& state) { numpy_row(state, "plane_fit_ms"); }
+void BM_numpy_svd64_total(benchmark::State& state) { numpy_row(state, "svd64_total_ms"); }
+void BM_numpy_svd64_per_pixel(benchmark::State& state) { numpy_row(state, "svd64_per_pixel_ms"); }
+void BM_numpy_svd64_plane_fit(benchmark::State& state) { numpy_row(state, "svd64_plane_fit_ms"); }
 
 }  // namespace
 
 BENCHMARK(BM_pseudo_labels_plane_fit)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_pseudo_labels_per_pixel)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_pseudo_labels_total)->Unit(benchmark::kMillisecond);
-// The NumPy rows report the script's own best-of-20 timings (manual time, one iteration each).
+// The NumPy rows report the script's own median-of-20 CPU timings (manual time, one iteration each;
+// the script runs once per process, so repetitions repeat its figures).
 BENCHMARK(BM_numpy_plane_fit)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_numpy_per_pixel)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_numpy_total)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_numpy_svd64_plane_fit)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_numpy_svd64_per_pixel)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_numpy_svd64_total)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv)
 {
     vita::keep_large_allocations_in_heap();  // see <vita/core/memory.hpp>
     benchmark::Initialize(&argc, argv);
+    // the instruction set of vita's dispatched loops (this CPU's best, capped by VITA_ISA), in the header
+    benchmark::AddCustomContext("vita_isa", vita::isa::to_string(vita::isa::supported()));
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
     return 0;

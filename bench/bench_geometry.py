@@ -1,12 +1,19 @@
 """Baseline for bench/bench_geometry.cpp: a straightforward vectorised NumPy implementation of the
 geometric pseudo-labels of ViTA Sec. III-E, with the same conventions as vita's defaults
 (inverse depth, median normalisation, unit coordinates, central differences via np.gradient,
-least-squares plane by SVD over the traversable points, beta = 3).
+least-squares plane over the traversable points, beta = 3).
+
+The baseline is the fastest straightforward version: float32 throughout, as vita, and the plane
+from the 3 x 3 scatter matrix of the centred points and `np.linalg.eigh` (the eigenvector of the
+smallest eigenvalue). The version this file had before, float64 and a full SVD of the N x 3
+centred points, is timed too ("svd64_" rows) so that the change of baseline can be seen.
 
 Usage:
   bench_geometry.py DEPTH.npy MASK.npy REPEATS
       prints "plane_fit_ms=...", "per_pixel_ms=..." (everything but the fit, as in bench_geometry.cpp)
-      and "total_ms=...", each the best of REPEATS
+      and "total_ms=..." of the baseline, then the same three prefixed "svd64_", each the median of
+      REPEATS calls in CPU time (time.process_time: the C++ rows report CPU time too, and on a shared
+      machine wall time counts the other tenants)
   bench_geometry.py make-folder DIR COUNT SIZE
       writes DIR/depth/<k>.npy (float32 depth) and DIR/labels/<k>.npy (uint8 ground mask) of COUNT
       analytic scenes (a pitched pinhole camera over flat ground with one box, moved per scene),
@@ -18,7 +25,19 @@ import time
 import numpy as np
 
 
-def plane_fit(points):
+def plane_fit_eigh(points):
+    """Least-squares plane: the eigenvector of the smallest eigenvalue of the 3 x 3 scatter matrix."""
+    centroid = points.mean(axis=0)
+    q = points - centroid
+    _, vectors = np.linalg.eigh(q.T @ q)  # eigenvalues ascending
+    normal = vectors[:, 0]
+    if normal[2] < 0:
+        normal = -normal
+    return normal, float(normal @ centroid)
+
+
+def plane_fit_svd(points):
+    """Least-squares plane: the last right singular vector of the centred N x 3 points."""
     centroid = points.mean(axis=0)
     _, _, vt = np.linalg.svd(points - centroid, full_matrices=False)
     normal = vt[-1]
@@ -27,27 +46,30 @@ def plane_fit(points):
     return normal, float(normal @ centroid)
 
 
-def pseudo_labels(depth, mask, beta=3.0):
+def pseudo_labels(depth, mask, plane_fit=plane_fit_eigh, beta=3.0):
+    """Slope and elevation risks, validity and the fit's time, in depth's dtype (float32 or float64)."""
     h, w = depth.shape
+    dtype = depth.dtype
     valid = np.isfinite(depth) & (depth > 0)
-    d = np.where(valid, 1.0 / np.where(valid, depth, 1.0), 0.0)
-    d = d / np.median(d[valid])
-    s = 1.0 / max(h, w)
-    v, u = np.mgrid[0:h, 0:w]
-    u = (u + 0.5) * s
-    v = (v + 0.5) * s
-    points = np.stack([u, v, d], axis=-1)
+    d = np.zeros_like(depth)
+    d[valid] = 1 / depth[valid]
+    d /= np.median(d[valid])
+    s = dtype.type(1.0 / max(h, w))
+    u = (np.arange(w, dtype=dtype) + dtype.type(0.5)) * s
+    v = (np.arange(h, dtype=dtype) + dtype.type(0.5)) * s
+    points = np.stack(np.broadcast_arrays(u[None, :], v[:, None], d), axis=-1)
 
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     normal, offset = plane_fit(points[(mask > 0.5) & valid])
-    fit = time.perf_counter() - t0
+    fit = time.process_time() - t0
+    normal = normal.astype(dtype)
 
     gv, gu = np.gradient(d, s)
     n = np.stack([-gu, -gv, np.ones_like(d)], axis=-1)
     n /= np.linalg.norm(n, axis=-1, keepdims=True)
-    slope = np.clip((1.0 - np.abs(n @ normal)) * d, 0.0, 1.0)
-    height = np.maximum(points @ normal - offset, 0.0)
-    elevation = 1.0 - np.exp(-beta * height)
+    slope = np.clip((1 - np.abs(n @ normal)) * d, 0, 1)
+    height = np.maximum(points @ normal - dtype.type(offset), 0)
+    elevation = 1 - np.exp(-beta * height)
     slope[~valid] = 0
     elevation[~valid] = 0
     return slope, elevation, valid, fit
@@ -85,22 +107,30 @@ def make_folder(root, count, size):
         np.save(os.path.join(root, "labels", f"{k:06d}.npy"), mask)
 
 
+def median_times(depth, mask, repeats, plane_fit):
+    """Median of `repeats` calls: (fit, total - fit, total) in ms of CPU time."""
+    times = []
+    for _ in range(repeats):
+        start = time.process_time()
+        _, _, _, fit = pseudo_labels(depth, mask, plane_fit)
+        total = time.process_time() - start
+        times.append((fit, total - fit, total))
+    return [1e3 * float(np.median([t[i] for t in times])) for i in range(3)]
+
+
 def main():
     if sys.argv[1] == "make-folder":
         make_folder(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]))
         return
-    depth = np.load(sys.argv[1]).astype(np.float64)
+    depth = np.load(sys.argv[1])
     mask = np.load(sys.argv[2])
     repeats = int(sys.argv[3])
-    best = [float("inf")] * 3
-    for _ in range(repeats):
-        start = time.perf_counter()
-        _, _, _, fit = pseudo_labels(depth, mask)
-        total = time.perf_counter() - start
-        best = [min(a, b) for a, b in zip(best, (fit, total - fit, total))]
-    print(f"plane_fit_ms={best[0] * 1e3:.4f}")
-    print(f"per_pixel_ms={best[1] * 1e3:.4f}")
-    print(f"total_ms={best[2] * 1e3:.4f}")
+    rows = [("", median_times(depth.astype(np.float32), mask, repeats, plane_fit_eigh)),
+            ("svd64_", median_times(depth.astype(np.float64), mask, repeats, plane_fit_svd))]
+    for prefix, (fit, per_pixel, total) in rows:
+        print(f"{prefix}plane_fit_ms={fit:.4f}")
+        print(f"{prefix}per_pixel_ms={per_pixel:.4f}")
+        print(f"{prefix}total_ms={total:.4f}")
 
 
 if __name__ == "__main__":

@@ -201,6 +201,8 @@ int main(int argc, char** argv)
     at::set_num_threads(1);  // single thread: the fused loop is single-threaded too
 #endif
     benchmark::Initialize(&argc, argv);
+    // the instruction set of vita's dispatched loops (this CPU's best, capped by VITA_ISA), in the header
+    benchmark::AddCustomContext("vita_isa", vita::isa::to_string(vita::isa::supported()));
     recording_reporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
     const auto& s = reporter.seconds;
