@@ -1,0 +1,126 @@
+"""Prints the tables of docs/performance.md from the Google Benchmark JSON files that
+scripts/bench.sh writes into one folder (stdlib only).
+
+Each row is the median over the repetitions of a benchmark (its only run when it has one); the
+time is CPU time (for the NumPy rows, a manual time: the script's own median of 20 calls in CPU
+time) except for the rows that ask for wall time (UseRealTime: the LibTorch model rows, marked).
+Ratios are between rows of the same file, i.e. of one run.
+
+Usage: summary.py OUT_DIR
+"""
+import json
+import os
+import re
+import sys
+
+UNIT = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
+
+
+def rows(path):
+    """run_name -> (ms, which time) for one JSON file, and the file's context."""
+    with open(path) as f:
+        data = json.load(f)
+    out = {}
+    for b in data.get("benchmarks", []):
+        if b.get("error_occurred"):
+            continue
+        if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
+            continue
+        name = b.get("run_name", b["name"])
+        if b.get("run_type") == "iteration" and b.get("repetitions", 1) > 1:
+            continue  # the median aggregate stands for the repetitions
+        manual = "manual_time" in b["name"]  # a time the program measured itself: the NumPy rows' CPU time
+        wall = "real_time" in b["name"]
+        t = b["real_time"] if manual or wall else b["cpu_time"]
+        out[name] = (t * UNIT[b.get("time_unit", "ns")], "wall" if wall else "CPU")
+    return out, data.get("context", {})
+
+
+def ms(t):
+    return f"{t:.3g} ms" if t < 1000 else f"{t / 1000:.3g} s"
+
+
+def header(title, context):
+    isa = context.get("vita_isa")
+    print(f"\n### {title}" + (f" (vita ISA: {isa})" if isa else ""))
+    print()
+
+
+def geometry(r):
+    print("| stage | vita | NumPy float32, scatter + eigh (baseline) | baseline / vita "
+          "| NumPy float64, full SVD | SVD / vita |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for stage, key in (("plane fit", "plane_fit"), ("per-pixel", "per_pixel"), ("total", "total")):
+        v = r.get(f"BM_pseudo_labels_{key}")
+        n = r.get(f"BM_numpy_{key}/iterations:1/manual_time")
+        s = r.get(f"BM_numpy_svd64_{key}/iterations:1/manual_time")
+        if not v:
+            continue
+        cells = [stage, ms(v[0])]
+        for other in (n, s):
+            cells += [ms(other[0]), f"{other[0] / v[0]:.1f}x"] if other else ["-", "-"]
+        print("| " + " | ".join(cells) + " |")
+
+
+def against(r, baseline, label):
+    """Every row with its time and baseline / row (how many times faster than the baseline)."""
+    b = r.get(baseline)
+    print(f"| row | time | {label} / row |")
+    print("|---|---:|---:|")
+    for name, (t, kind) in r.items():
+        ratio = f"{b[0] / t:.2f}x" if b else "-"
+        print(f"| {name}{' (wall)' if kind == 'wall' else ''} | {ms(t)} | {ratio} |")
+
+
+BASELINES = {
+    "postprocess": ("postprocess/torch_eager", "torch_eager"),
+    "losses": ("torch_autograd", "autograd"),
+    "synth": ("BM_baseline_pixel_pass", "pixel pass"),
+    "corrupt": ("BM_baseline_opencv_gaussian_blur", "blur"),
+    "sam2": ("BM_vita_sam2_bplus_image_encoder_512/threads:1/onednn:0/real_time", "onednn:0"),
+    "vita": ("BM_sam2_bplus_encode_and_decode_512/1/real_time", "SAM2 encode+decode"),
+    "training": None,
+}
+
+
+def main():
+    out = sys.argv[1]
+    machine = os.path.join(out, "machine.txt")
+    if os.path.exists(machine):
+        with open(machine) as f:
+            print("".join("    " + line for line in f))
+    names = [n for n in os.listdir(out) if n.endswith(".json")]
+    for name in sorted(names, key=lambda n: (n.replace("-avx2", ""), "-avx2" in n)):
+        section = name[: -len(".json")]
+        try:
+            r, context = rows(os.path.join(out, name))
+        except (ValueError, KeyError) as e:
+            print(f"\n### {section}: unreadable ({e})")
+            continue
+        capped = section.endswith("-avx2")
+        base = re.sub(r"-avx2$", "", section)
+        header(section + (" — every library capped at AVX2 on this machine" if capped else ""), context)
+        if base == "geometry":
+            geometry(r)
+        elif BASELINES.get(base):
+            against(r, *BASELINES[base])
+        else:
+            against(r, None, "-")
+        if base == "postprocess":
+            fused = r.get("postprocess/fused/host_reused_buffers")
+            eager = r.get("postprocess/torch_eager")
+            floor = r.get("floor/read_5_write_4_maps")
+            if fused and eager and floor:
+                print(f"\nfused (reused buffers) is {eager[0] / fused[0]:.2f}x faster than torch_eager; "
+                      f"it takes {fused[0] / floor[0]:.2f}x the memory floor; torch_eager / floor = "
+                      f"{eager[0] / floor[0]:.2f}x")
+    for name, title in (("labeller.txt", "labeller (vita pseudo-labels, 256 images of 512 x 512)"),
+                        ("distributed.txt", "distributed (bench/distributed_scaling.sh)")):
+        if os.path.exists(os.path.join(out, name)):
+            print(f"\n### {title}\n")
+            with open(os.path.join(out, name)) as f:
+                print("".join("    " + line for line in f))
+
+
+if __name__ == "__main__":
+    main()
