@@ -62,21 +62,22 @@ def geometry(r):
         print("| " + " | ".join(cells) + " |")
 
 
-def against(r, baseline, label):
-    """Every row with its time and baseline / row (how many times faster than the baseline)."""
+def against(r, baseline, label, cost=False):
+    """Every row with its time and baseline / row (how many times faster than the baseline), or
+    row / baseline when `cost` (how many baselines a row costs)."""
     b = r.get(baseline)
-    print(f"| row | time | {label} / row |")
+    print(f"| row | time | {'row / ' + label if cost else label + ' / row'} |")
     print("|---|---:|---:|")
     for name, (t, kind) in r.items():
-        ratio = f"{b[0] / t:.2f}x" if b else "-"
+        ratio = (f"{t / b[0]:.2f}x" if cost else f"{b[0] / t:.2f}x") if b else "-"
         print(f"| {name}{' (wall)' if kind == 'wall' else ''} | {ms(t)} | {ratio} |")
 
 
 BASELINES = {
     "postprocess": ("postprocess/torch_eager", "torch_eager"),
     "losses": ("torch_autograd", "autograd"),
-    "synth": ("BM_baseline_pixel_pass", "pixel pass"),
-    "corrupt": ("BM_baseline_opencv_gaussian_blur", "blur"),
+    "synth": ("BM_baseline_pixel_pass", "pixel pass", True),
+    "corrupt": ("BM_baseline_opencv_gaussian_blur", "blur", True),
     "sam2": ("BM_vita_sam2_bplus_image_encoder_512/threads:1/onednn:0/real_time", "onednn:0"),
     "vita": ("BM_sam2_bplus_encode_and_decode_512/1/real_time", "SAM2 encode+decode"),
     "training": None,
@@ -90,16 +91,17 @@ def main():
         with open(machine) as f:
             print("".join("    " + line for line in f))
     names = [n for n in os.listdir(out) if n.endswith(".json")]
-    for name in sorted(names, key=lambda n: (n.replace("-avx2", ""), "-avx2" in n)):
+    for name in sorted(names, key=lambda n: (re.sub(r"-(avx2|torch-avx512)", "", n), len(n), n)):
         section = name[: -len(".json")]
         try:
             r, context = rows(os.path.join(out, name))
         except (ValueError, KeyError) as e:
             print(f"\n### {section}: unreadable ({e})")
             continue
-        capped = section.endswith("-avx2")
-        base = re.sub(r"-avx2$", "", section)
-        header(section + (" — every library capped at AVX2 on this machine" if capped else ""), context)
+        base = re.sub(r"-(avx2|torch-avx512)$", "", section)
+        note = {"-avx2": " — every library capped at AVX2 on this machine",
+                "-torch-avx512": " — LibTorch told to use its AVX-512 kernels (ATEN_CPU_CAPABILITY=avx512)"}
+        header(section + note.get(section[len(base):], ""), context)
         if base == "geometry":
             geometry(r)
         elif BASELINES.get(base):

@@ -79,6 +79,9 @@ for s in "${sections[@]}"; do
             if [ $has_avx512 = 1 ]; then
                 gbench postprocess-avx2 env "${avx2_cap[@]}" "$build/bench/bench_postprocess" "${agg[@]}" \
                     --benchmark_min_time=0.5
+                # LibTorch 1.13 runs its AVX2 kernels on an AVX-512 CPU unless told: its best, too
+                gbench postprocess-torch-avx512 env ATEN_CPU_CAPABILITY=avx512 "$build/bench/bench_postprocess" \
+                    "${agg[@]}" --benchmark_min_time=0.5 --benchmark_filter='torch_eager|fused/host_reused_buffers$|floor'
             fi
             ;;
         labeller)  # `vita pseudo-labels` over 256 analytic 512 x 512 scenes, 1 and 2 worker threads
