@@ -78,7 +78,7 @@ BASELINES = {
     "losses": ("torch_autograd", "autograd"),
     "synth": ("BM_baseline_pixel_pass", "pixel pass", True),
     "corrupt": ("BM_baseline_opencv_gaussian_blur", "blur", True),
-    "sam2": ("BM_vita_sam2_bplus_image_encoder_512/threads:1/onednn:0/real_time", "onednn:0"),
+    "sam2": ("BM_vita_sam2_bplus_image_encoder_512/threads:1/onednn:0/iterations:5/process_time/real_time", "onednn:0"),
     "vita": ("BM_sam2_bplus_encode_and_decode_512/1/real_time", "SAM2 encode+decode"),
     "training": None,
 }
