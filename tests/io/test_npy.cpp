@@ -1,6 +1,8 @@
-// .npy round trips for every supported element type, and corrupt files rejected with the reason.
+// vita/io: .npy round trips for every supported element type, corrupt files rejected with the reason;
+// SHA-256 against the standard test vectors.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +11,7 @@
 #include <vector>
 
 #include <vita/io/npy.hpp>
+#include <vita/io/sha256.hpp>
 
 namespace {
 
@@ -109,4 +112,43 @@ TEST_CASE("corrupt .npy files are rejected with the file and the reason named", 
     std::remove(path.c_str());
     CHECK_THROWS_AS(vita::io::read_npy<float>(temp_path("missing.npy")), vita::io_error);
     CHECK_THROWS_WITH(vita::io::read_npy<float>(temp_path("missing.npy")), Catch::Matchers::Contains("cannot open"));
+}
+
+// SHA-256 (vita/io/sha256.hpp, the model hash of `vita eval` reports) against the test vectors of
+// NIST's "Secure Hash Standard" examples (FIPS 180-4; csrc.nist.gov SHA256.pdf, SHA2_Additional.pdf).
+TEST_CASE("sha256 gives the NIST test vectors, in one piece or many", "[io][sha256]")
+{
+    using vita::io::sha256_hex;
+    CHECK(sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+    CHECK(sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    // 56 bytes: the padding needs a second block
+    CHECK(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
+          "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+    const std::string a_million(1000000, 'a');
+    CHECK(sha256_hex(a_million) == "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+    // the same million bytes in uneven pieces (1, 63, 64, 65, … bytes) across block boundaries
+    vita::io::sha256 h;
+    std::size_t at = 0;
+    for (std::size_t piece = 1; at < a_million.size(); piece = piece * 3 % 197 + 1) {
+        const std::size_t n = std::min(piece, a_million.size() - at);
+        h.update(a_million.data() + at, n);
+        at += n;
+    }
+    CHECK(vita::io::to_hex(h.finish()) == sha256_hex(a_million));
+}
+
+TEST_CASE("sha256_file hashes a file's bytes and names a file it cannot read", "[io][sha256]")
+{
+    const auto path = temp_path("sha256.bin");
+    std::string bytes;
+    for (int i = 0; i < 3 * 1024 * 1024 + 17; ++i)  // over three 1 MiB read buffers
+        bytes += static_cast<char>((i * 7 + i / 251) & 0xff);
+    write_bytes(path, bytes);
+    CHECK(vita::io::sha256_file(path) == vita::io::sha256_hex(bytes));
+    write_bytes(path, "abc");
+    CHECK(vita::io::sha256_file(path) == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    std::remove(path.c_str());
+    CHECK_THROWS_WITH(vita::io::sha256_file(path), Catch::Matchers::Contains("sha256.bin") &&
+                                                     Catch::Matchers::Contains("cannot open"));
+    CHECK_THROWS_WITH(vita::io::sha256_file(std::filesystem::temp_directory_path()), Catch::Matchers::Contains("cannot open"));
 }
