@@ -70,6 +70,10 @@ if(VITA_BUILD_TESTS)
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/train_eval.sh ${_cli} ${_work}-train)
     set_tests_properties("cli: train and eval end to end, resume after a stop and after SIGKILL, broken data named"
       PROPERTIES TIMEOUT 900 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+    add_test(NAME "cli: eval writes one Table II report over a GOOSE tree, a folder and their corrupted copies"
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/eval_datasets.sh ${_cli} ${_work}-datasets)
+    set_tests_properties("cli: eval writes one Table II report over a GOOSE tree, a folder and their corrupted copies"
+      PROPERTIES TIMEOUT 600 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
   endif()
   add_test(NAME "cli: corrupt writes the ImageNet-C layout, resumably and the same for any thread count"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/check_corrupt.sh ${_cli} ${_work}-corrupt)

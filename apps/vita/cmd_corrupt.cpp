@@ -25,6 +25,7 @@
 #include <vita/cv/image_io.hpp>
 #include <vita/cv/panel.hpp>
 
+#include "corrupt_layout.hpp"
 #include "parallel.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
@@ -111,18 +112,6 @@ std::vector<std::string> list_images(const fs::path& dir)
     return out;
 }
 
-/// The output's relative path: the input's, with a lossy format (JPEG, WebP) replaced by PNG so that
-/// writing adds no second compression.
-std::string output_name(const std::string& relative)
-{
-    fs::path p(relative);
-    std::string ext = p.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (ext == ".jpg" || ext == ".jpeg" || ext == ".webp")
-        p.replace_extension(".png");
-    return p.generic_string();
-}
-
 /// An 8-bit image with 1 or 3 channels (an alpha channel is dropped).
 cv::Mat read_input(const std::string& path)
 {
@@ -204,7 +193,7 @@ void run_corrupt(const corrupt_args& a)
         for (const vc::corruption c : types)
             jobs.push_back({i, c});
     auto output_path = [&](const job& j, int s) {
-        return fs::path(a.out_dir) / vc::name(j.type) / std::to_string(s) / output_name(images[j.image]);
+        return fs::path(a.out_dir) / vc::name(j.type) / std::to_string(s) / vita::app::corrupted_file_name(images[j.image]);
     };
 
     std::mutex mutex;

@@ -22,6 +22,7 @@
 #include <vita/data/orfd.hpp>
 #include <vita/data/synth_split.hpp>
 
+#include "dataset_spec.hpp"
 #include "parallel.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
@@ -38,29 +39,6 @@ struct check_args
     bool need_depth = false;
     unsigned threads = 0;
 };
-
-/// The remap shipped with vita: next to an installed program (share/vita/remaps), else in the
-/// source tree it was built from.
-fs::path default_goose_remap()
-{
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) {
-        const fs::path installed = exe.parent_path().parent_path() / "share" / "vita" / "remaps" / "goose_traversable.json";
-        if (fs::is_regular_file(installed))
-            return installed;
-    }
-    return fs::path(VITA_APP_SOURCE_DIR) / "data" / "remaps" / "goose_traversable.json";
-}
-
-data::label_encoding folder_encoding(const std::string& spec)
-{
-    if (spec == "binary_0_1")
-        return data::label_encoding::binary_0_1();
-    if (spec == "binary_0_255")
-        return data::label_encoding::binary_0_255();
-    return data::label_encoding::class_map_file(spec);
-}
 
 /// The splits to check: the one asked for, or every split of the layout that exists.
 std::vector<std::unique_ptr<data::file_dataset>> open_splits(const check_args& a)
@@ -90,14 +68,14 @@ std::vector<std::unique_ptr<data::file_dataset>> open_splits(const check_args& a
         for (const auto& s : a.split.empty() ? data::synth_splits(root) : std::vector<std::string>{a.split})
             take(data::open_synth_split(root, s, which));
     } else if (a.kind == "folder") {
-        data::folder_options o{folder_encoding(a.labels)};
+        data::folder_options o{vita::app::encoding_by_name(a.labels)};
         if (!a.depth_kind.empty())
             o.depth_kind = a.depth_kind == "depth" ? vita::geometry::depth_kind::depth : vita::geometry::depth_kind::inverse_depth;
         o.depth_scale = a.depth_scale;
         o.name = a.name;
         take(data::open_folder(root, o));
     } else if (a.kind == "goose") {
-        const fs::path remap = a.remap.empty() ? default_goose_remap() : fs::path(a.remap);
+        const fs::path remap = a.remap.empty() ? vita::app::default_goose_remap() : fs::path(a.remap);
         for (const auto& s : splits({"train", "val", "test"}, root / "images"))
             out.push_back(data::open_goose(root, s, remap));
     } else if (a.kind == "cityscapes") {
