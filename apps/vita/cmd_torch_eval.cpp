@@ -1,10 +1,10 @@
 // vita eval: the paper's evaluation protocol (Sec. IV-A) of a ViTA model file on data splits.
 //   vita eval --model RUN/best.pt [--data DIR [--split S …]] [--dataset KIND:ROOT[,key=value…] …]
 //             [--corruptions all --severities 1-5 --seed S] [--out REPORT] [--panels N] [--device …]
-// Per split (domain): micro IoU / precision / recall of T at τ = 0.5, the PR curve of T and its
-// AP, and the same for P alone (semantic only). REPORT (default: next to the model, eval/):
-// report.json, report.md (the layout of the paper's Tables II/III), pr_curves.png and Fig. 5-style
-// panels panels/<domain>_<id>.png (image, GT, P, C, R_slope, R_elev, T).
+// Per domain (a --data split or a --dataset split, each -C corrupted copy the mean of its pairs):
+// micro IoU / precision / recall of T at τ = 0.5, the PR curve of T, AP, the same for P alone. REPORT
+// (default: <model folder>/eval): report.json (with model SHA-256, config, data roots, version, seed),
+// report.md (Table II's layout), pr_curves.png, corruptions.md, panels/<domain>_<id>.png (Fig. 5).
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
