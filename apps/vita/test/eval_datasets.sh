@@ -2,10 +2,11 @@
 # End to end: the Table II report of `vita eval` over several datasets at once.
 #   eval_datasets.sh VITA WORK
 # A GOOSE tree in the published layout (goose_label_mapping.csv, images/<split>/<scenario>/…_vis.png,
-# labels/<split>/<scenario>/…_labelids.png) and a Campus-style folder are written by Python (stdlib:
-# zlib PNGs), with the expected image, labelled and positive pixel counts. `vita corrupt` writes a
+# labels/<split>/<scenario>/…_labelids.png), a Campus-style folder, and Cityscapes, ACDC (four
+# conditions, pooled) and ORFD trees in their layouts are written by Python (stdlib: zlib PNGs),
+# with the expected image, labelled and positive pixel counts. `vita corrupt` writes a
 # corrupted copy of GOOSE's val images to disk; one `vita eval` then evaluates GOOSE val with the
-# on-the-fly corruptions, GOOSE val again with that copy read back (corrupt=DIR), and the folder,
+# on-the-fly corruptions, GOOSE val again with that copy read back (corrupt=DIR), and the others,
 # with a micro model trained for a few seconds on `vita synth` data. Asserted: the domains and their
 # image counts; every domain's and every corruption pair's pixel counts against the fixture's
 # labels; metrics in [0, 1] and IoU = tp / (tp + fp + fn); the -C domain the mean of its pairs; the
@@ -104,6 +105,45 @@ for i in range(3):
     labelled += S * S
     positive += sum(v == 255 for row in label for v in row)
 expected["campus"] = {"images": 3, "labelled": labelled, "positive": positive}
+
+# Cityscapes and ACDC: labelIds, road (7) positive, void (0-6) ignored, other ids negative.
+city_id = {"undefined": 0, "asphalt": 7, "tree_trunk": 21, "low_grass": 22, "sky": 23}
+city_value = lambda i: 1 if i == 7 else 255 if i <= 6 else 0
+def labelled_positive(ids):
+    values = [city_value(v) for row in ids for v in row]
+    return sum(v != 255 for v in values), sum(v == 1 for v in values)
+n = labelled = positive = 0
+for city, count in (("bonn", 2), ("ulm", 1)):
+    for i in range(count):
+        ids, rgb = scene(n)
+        ids = [[city_id[by_id[v]] for v in row] for row in ids]
+        stem = f"{city}_{i:06d}_000019"
+        png(os.path.join(work, "cityscapes", "leftImg8bit", "val", city, stem + "_leftImg8bit.png"), S, S, rgb, 3)
+        png(os.path.join(work, "cityscapes", "gtFine", "val", city, stem + "_gtFine_labelIds.png"), S, S, ids, 1)
+        a, b = labelled_positive(ids)
+        n, labelled, positive = n + 1, labelled + a, positive + b
+expected["cityscapes-val"] = {"images": n, "labelled": labelled, "positive": positive}
+n = labelled = positive = 0
+for c, condition in enumerate(("fog", "night", "rain", "snow")):
+    ids, rgb = scene(c + 2)
+    ids = [[city_id[by_id[v]] for v in row] for row in ids]
+    stem = f"GOPR04{c}0_frame_000{c}00"
+    png(os.path.join(work, "acdc", "rgb_anon", condition, "val", f"GOPR04{c}0", stem + "_rgb_anon.png"), S, S, rgb, 3)
+    png(os.path.join(work, "acdc", "gt", condition, "val", f"GOPR04{c}0", stem + "_gt_labelIds.png"), S, S, ids, 1)
+    a, b = labelled_positive(ids)
+    n, labelled, positive = n + 1, labelled + a, positive + b
+expected["acdc-val"] = {"images": n, "labelled": labelled, "positive": positive}
+# ORFD: colour masks, traversable where blue > 200 (no ignore).
+n = positive = 0
+for i in range(2):
+    ids, rgb = scene(i)
+    mask = [[(0, 0, 255) if value[by_id[v]] == 1 else (255, 0, 0) for v in row] for row in ids]  # RGB order
+    name = f"16235{i}8421"
+    png(os.path.join(work, "orfd", "testing", "y0613_1242", "image_data", name + ".png"), S, S, rgb, 3)
+    png(os.path.join(work, "orfd", "testing", "y0613_1242", "gt_image", name + "_fillcolor.png"), S, S,
+        [[x for px in row for x in px] for row in mask], 3)
+    n, positive = n + 1, positive + sum(px == (0, 0, 255) for row in mask for px in row)
+expected["orfd-testing"] = {"images": n, "labelled": n * S * S, "positive": positive}
 json.dump(expected, open(os.path.join(work, "expected.json"), "w"))
 PY
 
@@ -127,7 +167,8 @@ model=$work/run/best.pt
 "$vita" eval --model "$model" --out "$work/report" --threads 1 --workers 1 --panels 1 \
   --dataset "goose:$work/goose,corrupt=yes" \
   --dataset "goose:$work/goose,name=goose-val-disk,corrupt=$work/goose-val-c" \
-  --dataset "folder:$work/campus,name=campus" \
+  --dataset "folder:$work/campus,name=campus" --dataset "cityscapes:$work/cityscapes" \
+  --dataset "acdc:$work/acdc" --dataset "orfd:$work/orfd" \
   --corruptions gaussian_noise,contrast --severities 1,3 --seed 9 > "$work/eval.log"
 
 python3 - "$work" "$(sha256sum "$model" | cut -d' ' -f1)" "$("$vita" --version)" <<'PY'
@@ -143,15 +184,20 @@ assert r["threshold"] == 0.5 and ">=" in r["threshold_rule"], (r["threshold"], r
 assert r["seed"] == 9 and r["model_config"]["image_size"] == "64", (r["seed"], r["model_config"])
 roots = [(d["kind"], d["root"], d["splits"]) for d in r["datasets"]]
 goose, campus = os.path.realpath(os.path.join(work, "goose")), os.path.realpath(os.path.join(work, "campus"))
-assert roots == [("goose", goose, ["val"]), ("goose", goose, ["val"]), ("folder", campus, [""])], roots
+real = lambda name: os.path.realpath(os.path.join(work, name))
+assert roots == [("goose", goose, ["val"]), ("goose", goose, ["val"]), ("folder", campus, [""]),
+                 ("cityscapes", real("cityscapes"), ["val"]), ("acdc", real("acdc"), ["val"]),
+                 ("orfd", real("orfd"), ["testing"])], roots
 assert r["datasets"][0]["remap"].endswith("goose_traversable.json"), r["datasets"][0]
 assert r["corruption_setup"]["corruptions"] == ["gaussian_noise", "contrast"], r["corruption_setup"]
 assert r["corruption_setup"]["severities"] == [1, 3], r["corruption_setup"]
 
 domains = r["domains"]
-assert set(domains) == {"goose-val", "goose-val-C", "goose-val-disk", "goose-val-disk-C", "campus"}, domains.keys()
+assert set(domains) == {"goose-val", "goose-val-C", "goose-val-disk", "goose-val-disk-C", "campus", "cityscapes-val",
+                        "acdc-val", "orfd-testing"}, domains.keys()
 fixture = {"goose-val": "goose-val", "goose-val-C": "goose-val", "goose-val-disk": "goose-val",
-           "goose-val-disk-C": "goose-val", "campus": "campus"}
+           "goose-val-disk-C": "goose-val", "campus": "campus", "cityscapes-val": "cityscapes-val",
+           "acdc-val": "acdc-val", "orfd-testing": "orfd-testing"}
 def check_counts(where, c, want):
     assert c["tp"] + c["fn"] == want["positive"], (where, c, want)
     assert c["tp"] + c["fp"] + c["fn"] + c["tn"] == want["labelled"], (where, c, want)
@@ -196,12 +242,13 @@ assert any(cell["counts"] != clean["counts"] or cell["ap"] != clean["ap"]
 
 report = os.path.join(work, "report")
 md = open(os.path.join(report, "report.md")).read()
-assert "## Table II layout" in md and "| goose-val | goose-val-C | goose-val-disk | goose-val-disk-C | campus |" in md, md
+assert "## Table II layout" in md and ("| goose-val | goose-val-C | goose-val-disk | goose-val-disk-C | campus | "
+                                      "cityscapes-val | acdc-val | orfd-testing |") in md, md
 assert sha in md and "per corruption" in md, md
 for f in ("pr_curves.png", "corruption_severity.png", "corruptions.md"):
     assert os.path.getsize(os.path.join(report, f)) > 0, f
 panels = os.listdir(os.path.join(report, "panels"))
-for prefix in ("goose-val_", "goose-val-disk_", "campus_"):
+for prefix in ("goose-val_", "goose-val-disk_", "campus_", "cityscapes-val_", "acdc-val_", "orfd-testing_"):
     assert sum(p.startswith(prefix) for p in panels) == 1, (prefix, panels)
 print("report ok:", {k: round(v["iou"], 3) for k, v in domains.items()})
 PY
