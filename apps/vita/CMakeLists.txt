@@ -70,6 +70,10 @@ if(VITA_BUILD_TESTS)
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/train_eval.sh ${_cli} ${_work}-train)
     set_tests_properties("cli: train and eval end to end, resume after a stop and after SIGKILL, broken data named"
       PROPERTIES TIMEOUT 900 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+    add_test(NAME "cli: eval writes one Table II report over a GOOSE tree, a folder and their corrupted copies"
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/eval_datasets.sh ${_cli} ${_work}-datasets)
+    set_tests_properties("cli: eval writes one Table II report over a GOOSE tree, a folder and their corrupted copies"
+      PROPERTIES TIMEOUT 600 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
   endif()
   # vita sam2 encode / predict on a checkpoint saved by python3-torch, checked against the library
   # by vita_torch_tests' hidden case [sam2_cli] (test/sam2_cli.sh; 77 = no torch in /usr/bin/python3)
