@@ -18,6 +18,7 @@
 #include <vita/io/npy.hpp>
 
 #include "scene.hpp"
+#include "support/errors.hpp"
 
 using namespace vita::geometry;
 namespace fs = std::filesystem;
@@ -49,6 +50,12 @@ TEST_CASE("8- and 16-bit images round-trip through write_image and read_image", 
     CHECK_THROWS_WITH(vita::cv::read_image<std::uint8_t>((dir / "deep.png").string()),
                       Catch::Matchers::Contains("holds 16-bit unsigned values; expected 8-bit unsigned"));
     CHECK_THROWS_AS(vita::cv::read_image<std::uint8_t>((dir / "missing.png").string()), vita::io_error);
+    std::ofstream(dir / "garbage.png") << "not a PNG";
+    CHECK_THROWS_AS(vita::cv::read_image<std::uint8_t>((dir / "garbage.png").string()), vita::io_error);
+    CHECK(vita::test::throws_exactly<vita::corrupt_file_error>(
+        [&] { vita::cv::read_image<std::uint8_t>((dir / "garbage.png").string()); }));
+    CHECK(vita::test::throws_exactly<vita::io_error>(
+        [&] { vita::cv::read_image<std::uint8_t>((dir / "missing.png").string()); }));
     for (const auto& e : fs::directory_iterator(dir))
         CHECK(e.path().string().find(".part") == std::string::npos);
 }
@@ -124,5 +131,9 @@ TEST_CASE("label_files writes the labeler's results and the tool's resume test s
     vita::cv::write_image((dir / "small.png").string(), small.data(), {10, 10, 1});
     job.label_path = (dir / "small.png").string();
     CHECK_THROWS_AS(vita::cv::label_files(labeler, job, options), vita::shape_error);
+    CHECK(vita::test::throws_exactly<vita::shape_mismatch_error>([&] { vita::cv::label_files(labeler, job, options); }));
+    std::ofstream(dir / "broken.png") << "not a PNG";
+    job.label_path = (dir / "broken.png").string();
+    CHECK(vita::test::throws_exactly<vita::corrupt_file_error>([&] { vita::cv::label_files(labeler, job, options); }));
 }
 #endif

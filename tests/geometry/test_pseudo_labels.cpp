@@ -14,6 +14,7 @@
 #include <vita/geometry/pseudo_labels.hpp>
 
 #include "scene.hpp"
+#include "support/errors.hpp"
 #include "support/isa.hpp"
 #include "support/random.hpp"
 
@@ -716,12 +717,27 @@ TEST_CASE("an empty or degenerate traversable mask is an error unless a fallback
     for (std::int64_t c = 0; c < one_row.cols; ++c)
         one_row(80, c) = 1;  // one image row of flat ground: collinear points
     CHECK_THROWS_AS(labeler(scene.depth.view(), one_row.view()), vita::argument_error);
+    // the causes, for a batch tool that skips such images: no ground at all, or ground that gives no plane
+    CHECK(vita::test::throws_exactly<vita::empty_traversable_error>([&] { labeler(scene.depth.view(), empty.view()); }));
+    CHECK(vita::test::throws_exactly<vita::degenerate_ground_plane_error>(
+        [&] { labeler(scene.depth.view(), one_row.view()); }));
+    CHECK_THROWS_AS(labeler(scene.depth.view(), empty.view()), vita::degenerate_ground_plane_error);
 
     labeler.fallback = prior_region{};
     const auto labels = labeler(scene.depth.view(), empty.view());
     CHECK(labels.used_fallback);
     CHECK(*std::max_element(labels.elevation.values.begin(), labels.elevation.values.end()) < 1e-9);
     CHECK_FALSE(labeler(scene.depth.view(), scene.mask(surface::ground).view()).used_fallback);
+    // valid depth on row 80 of 96 only: a fallback region below it is as empty as the mask, one
+    // that holds it gives collinear points
+    image<double> row_80(scene.depth.rows, scene.depth.cols, nan_v);
+    for (std::int64_t c = 0; c < row_80.cols; ++c)
+        row_80(80, c) = scene.depth(80, c);
+    paper_pseudo_labeler low{depth_kind::depth};
+    low.fallback = prior_region{0.1, 0.5};
+    CHECK(vita::test::throws_exactly<vita::empty_traversable_error>([&] { low(row_80.view(), empty.view()); }));
+    low.fallback = prior_region{0.25, 0.5};
+    CHECK(vita::test::throws_exactly<vita::degenerate_ground_plane_error>([&] { low(row_80.view(), empty.view()); }));
 
     labeler.fallback = prior_region{0.0, 0.5};
     CHECK_THROWS_WITH(labeler(scene.depth.view(), empty.view()),
@@ -737,12 +753,18 @@ TEST_CASE("bad depth, shapes and parameters are rejected with the argument named
     CHECK_THROWS_MATCHES(paper_pseudo_labeler{}(invalid.view(), mask.view()), vita::argument_error,
                          Catch::Matchers::Message("vita: argument 'depth' has no valid pixel: all 20 values are 0, "
                                                   "negative, NaN or infinite (read as inverse_depth)"));
+    CHECK(vita::test::throws_exactly<vita::no_valid_depth_error>(
+        [&] { paper_pseudo_labeler{}(invalid.view(), mask.view()); }));
     const image<double> depth(4, 5, 1.0);
     const image<std::uint8_t> wrong(5, 4, 1);
     CHECK_THROWS_MATCHES(paper_pseudo_labeler{}(depth.view(), wrong.view()), vita::shape_error,
                          Catch::Matchers::Message("vita: argument 'traversable' has shape (5, 4) but expected (4, 5) "
                                                   "(the shape of 'depth')"));
+    CHECK(vita::test::throws_exactly<vita::shape_mismatch_error>(
+        [&] { paper_pseudo_labeler{}(depth.view(), wrong.view()); }));
     const image<double> none(0, 5);
+    CHECK(vita::test::throws_exactly<vita::shape_error>(
+        [&] { paper_pseudo_labeler{}(none.view(), image<std::uint8_t>(0, 5).view()); }));
     CHECK_THROWS_AS(paper_pseudo_labeler{}(none.view(), image<std::uint8_t>(0, 5).view()), vita::shape_error);
 
     paper_pseudo_labeler bad_beta;

@@ -10,6 +10,8 @@
 
 #include <vita/io/npy.hpp>
 
+#include "support/errors.hpp"
+
 namespace {
 
 std::string temp_path(const std::string& name)
@@ -92,21 +94,28 @@ TEST_CASE("corrupt .npy files are rejected with the file and the reason named", 
     const std::string path = temp_path("corrupt.npy");
     const std::string f4 = "{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3), }";
     const std::string payload(24, '\0');
-    const auto rejects = [&](const std::string& bytes, const std::string& reason) {
+    // corrupt: bytes that are no valid .npy file (vita::corrupt_file_error, an io_error); valid
+    // .npy files that vita does not read (version, order, element type): io_error itself
+    const auto rejects = [&](const std::string& bytes, const std::string& reason, bool corrupt) {
         write_bytes(path, bytes);
         CHECK_THROWS_AS(vita::io::read_npy<float>(path), vita::io_error);
         CHECK_THROWS_WITH(vita::io::read_npy<float>(path), Catch::Matchers::Contains(reason));
+        const auto read = [&] { vita::io::read_npy<float>(path); };
+        CHECK((corrupt ? vita::test::throws_exactly<vita::corrupt_file_error>(read)
+                       : vita::test::throws_exactly<vita::io_error>(read)));
     };
-    rejects("not a numpy file at all", "is not a .npy file (bad magic)");
-    rejects(std::string("\x93NUMPY\x01\x00\x40", 9), "is truncated in its header");
-    rejects(npy_bytes(f4, payload, 4), "unsupported .npy format version 4");
-    rejects(npy_bytes(f4, payload.substr(0, 23)), "is truncated: expected 6 elements of shape (2, 3)");
-    rejects(npy_bytes("{'descr': '<f4', 'fortran_order': True, 'shape': (2, 3), }", payload), "Fortran order");
-    rejects(npy_bytes("{'descr': '>f4', 'fortran_order': False, 'shape': (2, 3), }", payload), "element type '>f4'");
-    rejects(npy_bytes("{'descr': '|O', 'fortran_order': False, 'shape': (2, 3), }", payload), "element type '|O'");
-    rejects(npy_bytes("{'fortran_order': False, 'shape': (2, 3), }", payload), "header has no 'descr' entry");
-    rejects(npy_bytes("{'descr': '<f4', 'fortran_order': False, 'shape': (2, x), }", payload), "malformed shape");
+    rejects("not a numpy file at all", "is not a .npy file (bad magic)", true);
+    rejects(std::string("\x93NUMPY\x01\x00\x40", 9), "is truncated in its header", true);
+    rejects(npy_bytes(f4, payload, 4), "unsupported .npy format version 4", false);
+    rejects(npy_bytes(f4, payload.substr(0, 23)), "is truncated: expected 6 elements of shape (2, 3)", true);
+    rejects(npy_bytes("{'descr': '<f4', 'fortran_order': True, 'shape': (2, 3), }", payload), "Fortran order", false);
+    rejects(npy_bytes("{'descr': '>f4', 'fortran_order': False, 'shape': (2, 3), }", payload), "element type '>f4'",
+            false);
+    rejects(npy_bytes("{'descr': '|O', 'fortran_order': False, 'shape': (2, 3), }", payload), "element type '|O'", false);
+    rejects(npy_bytes("{'fortran_order': False, 'shape': (2, 3), }", payload), "header has no 'descr' entry", true);
+    rejects(npy_bytes("{'descr': '<f4', 'fortran_order': False, 'shape': (2, x), }", payload), "malformed shape", true);
     std::remove(path.c_str());
     CHECK_THROWS_AS(vita::io::read_npy<float>(temp_path("missing.npy")), vita::io_error);
+    CHECK(vita::test::throws_exactly<vita::io_error>([&] { vita::io::read_npy<float>(temp_path("missing.npy")); }));
     CHECK_THROWS_WITH(vita::io::read_npy<float>(temp_path("missing.npy")), Catch::Matchers::Contains("cannot open"));
 }

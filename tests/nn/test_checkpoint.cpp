@@ -11,6 +11,7 @@
 #include <vita/nn/checkpoint/save.hpp>
 #include <vita/nn/checkpoint/unpickler.hpp>
 
+#include "support/errors.hpp"
 #include "test_checkpoint_support.hpp"
 
 namespace ck = vita::nn::checkpoint;
@@ -129,6 +130,7 @@ TEST_CASE("the whole saved object is read: numbers, strings, lists, tuples, nest
             CHECK(meta.at("nested").as_dict().at("x").as_int() == 1);
             CHECK_THROWS_WITH(meta.at("name").as_int(), Contains("expected int, found str"));
             CHECK_THROWS_WITH(meta.at("absent"), Contains("no key 'absent'"));
+            CHECK(vita::test::throws_exactly<vita::missing_key_error>([&] { meta.at("absent"); }));
         }
 }
 
@@ -227,6 +229,8 @@ TEST_CASE("a file that is missing, not a zip archive or truncated is a named io_
     const auto text = dir.file("notes.txt");
     vita::test::checkpoint::write_bytes(text, "hello, this is not a checkpoint\n");
     CHECK_THROWS_WITH(ck::load_checkpoint(text), Contains("'" + text + "' is not a checkpoint"));
+    CHECK(vita::test::throws_exactly<vita::corrupt_file_error>([&] { ck::load_checkpoint(text); }));
+    CHECK(vita::test::throws_exactly<vita::io_error>([&] { ck::load_checkpoint(dir.file("absent.pt")); }));
 
     const auto whole = vita::test::checkpoint::read_bytes(fixture("tensors.pt"));
     for (std::size_t keep : {whole.size() / 2, whole.size() - 10}) {
@@ -235,6 +239,7 @@ TEST_CASE("a file that is missing, not a zip archive or truncated is a named io_
         CHECK_THROWS_AS(ck::load_checkpoint(cut), vita::io_error);
         CHECK_THROWS_WITH(ck::load_checkpoint(cut),
                           Contains("cannot read checkpoint '" + cut + "' (truncated or corrupt)"));
+        CHECK(vita::test::throws_exactly<vita::corrupt_file_error>([&] { ck::load_checkpoint(cut); }));
     }
 }
 
@@ -249,6 +254,7 @@ TEST_CASE("a zip archive without data.pkl, with a short storage record or with a
         zip.finish();
     }
     CHECK_THROWS_WITH(ck::load_checkpoint(path), Contains("checkpoint '" + path + "' has no record 'data.pkl'"));
+    CHECK(vita::test::throws_exactly<vita::missing_key_error>([&] { ck::load_checkpoint(path); }));
 
     // A valid pickle of one tensor of 4 floats, whose record holds 3 bytes.
     const auto pickle = ck::pickle(ck::dict{}, [](const torch::Tensor&) { return std::string{}; });
@@ -262,6 +268,7 @@ TEST_CASE("a zip archive without data.pkl, with a short storage record or with a
     CHECK_THROWS_WITH(ck::load_checkpoint(path),
                       Contains("checkpoint '" + path + "' is corrupt: record 'data/0' holds 3 bytes but its "
                                "storage of 4 Float elements needs 16"));
+    CHECK(vita::test::throws_exactly<vita::corrupt_file_error>([&] { ck::load_checkpoint(path); }));
     write_archive(path, one_tensor);
     CHECK_THROWS_WITH(ck::load_checkpoint(path), Contains("has no record 'data/0'"));
 
@@ -271,6 +278,7 @@ TEST_CASE("a zip archive without data.pkl, with a short storage record or with a
                                                   "' (data.pkl)"));
     write_archive(path, pickle.substr(0, pickle.size() - 1));  // no STOP
     CHECK_THROWS_WITH(ck::load_checkpoint(path), Contains("truncated pickle"));
+    CHECK(vita::test::throws_exactly<vita::corrupt_file_error>([&] { ck::load_checkpoint(path); }));
 
     write_archive(path, std::string("\x80\x02]q\x00.", 6));  // a list
     CHECK_THROWS_WITH(ck::load_checkpoint(path), Contains("holds an object of type list, not a dict of tensors"));

@@ -7,6 +7,7 @@
 #include <vita/nn/checkpoint/model_file.hpp>
 #include <vita/nn/checkpoint/sam2_video_only.hpp>
 
+#include "support/errors.hpp"
 #include "test_checkpoint_support.hpp"
 
 namespace ck = vita::nn::checkpoint;
@@ -126,6 +127,7 @@ TEST_CASE("mis-shaped, missing and unexpected keys are reported by name, and not
         CHECK_THROWS_MATCHES(ck::load_state_dict(*net, fewer), vita::io_error,
                              Catch::Matchers::Message("vita: the state dict does not fit the module; 1 module "
                                                       "tensors are missing: '1.running_var'"));
+        CHECK(vita::test::throws_exactly<vita::missing_key_error>([&] { ck::load_state_dict(*net, fewer); }));
         CHECK(untouched());
         const auto result = ck::load_state_dict(*net, fewer, {/*strict=*/false, {}});
         CHECK(result.missing == std::vector<std::string>(1, "1.running_var"));

@@ -21,6 +21,7 @@
 #include <vita/loss/pdt.hpp>
 
 #include "micro_vita.hpp"
+#include "support/errors.hpp"
 #include "test_checkpoint_support.hpp"
 
 namespace vn = vita::nn::vita_model;
@@ -363,6 +364,8 @@ TEST_CASE("an official-format SAM2 checkpoint initialises ViTA: the encoder feat
     file.erase("sam_mask_decoder.mask_tokens.weight");
     CHECK_THROWS_WITH(vn::init_from_sam2(*model, file, "checkpoint 'micro.pt'"),
                       Contains("checkpoint 'micro.pt' has no tensor 'sam_mask_decoder.mask_tokens.weight'"));
+    CHECK(vita::test::throws_exactly<vita::missing_key_error>(
+        [&] { vn::init_from_sam2(*model, file, "checkpoint 'micro.pt'"); }));
 }
 
 TEST_CASE("a ViTA model file round-trips with its configuration; another variant's file is refused by name",
@@ -393,6 +396,7 @@ TEST_CASE("a ViTA model file round-trips with its configuration; another variant
     CHECK_THROWS_WITH(vn::read_vita_config(dir.file("missing.pt")), Contains("missing.pt"));
     vita::nn::checkpoint::save_checkpoint(dir.file("plain.pt"), a);
     CHECK_THROWS_WITH(vn::read_vita_config(dir.file("plain.pt")), Contains("is not a ViTA model file"));
+    CHECK(vita::test::throws_exactly<vita::missing_key_error>([&] { vn::read_vita_config(dir.file("plain.pt")); }));
 
     if (vita::test::checkpoint::python_has_torch()) {
         const auto cmd = std::string(vita::test::checkpoint::python()) + " -c \"import torch; d = torch.load('" + path +

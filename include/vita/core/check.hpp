@@ -117,12 +117,14 @@ inline void check_extent_at_least(const shape_t& shape, const char* name, dims_t
                             detail::seen_extent(shape, dims, axis));
 }
 
-/// Throws `shape_error` unless `shape` equals `expected` (named after `expected_of`).
+/// Throws `shape_mismatch_error` (a `shape_error`) unless `shape` equals `expected` (named after
+/// `expected_of`).
 inline void check_same_shape(const shape_t& shape, const char* name, const shape_t& expected,
                              const char* expected_of)
 {
     if (shape != expected)
-        detail::throw_shape(name, shape, to_string(expected) + " (the shape of '" + expected_of + "')");
+        throw shape_mismatch_error("argument '" + std::string(name) + "' has shape " + to_string(shape) +
+                                   " but expected " + to_string(expected) + " (the shape of '" + expected_of + "')");
 }
 
 /// Throws `argument_error` unless `value` is finite and `lo <= value`.

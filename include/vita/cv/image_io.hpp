@@ -77,7 +77,7 @@ raster<T> read_image(const std::string& path)
         throw io_error("cannot open image '" + path + "': no such file");
     const ::cv::Mat m = ::cv::imread(path, ::cv::IMREAD_UNCHANGED);
     if (m.empty())
-        throw io_error("cannot read image '" + path + "' (not an image format OpenCV decodes, or corrupt)");
+        throw corrupt_file_error("cannot read image '" + path + "' (not an image format OpenCV decodes, or corrupt)");
     if (m.depth() != detail::cv_depth<T>())
         throw io_error("image '" + path + "' holds " + detail::depth_name(m.depth()) + " values; expected " +
                        detail::depth_name(detail::cv_depth<T>()));

@@ -129,7 +129,7 @@ inline geometry::image<std::uint8_t> read_traversable(const std::string& path,
             throw io_error("cannot open label mask '" + path + "': no such file");
         const ::cv::Mat m = ::cv::imread(path, ::cv::IMREAD_UNCHANGED);
         if (m.empty())
-            throw io_error("cannot read label mask '" + path + "' (not an image format OpenCV decodes, or corrupt)");
+            throw corrupt_file_error("cannot read label mask '" + path + "' (not an image format OpenCV decodes, or corrupt)");
         if (m.channels() != 1 || (m.depth() != CV_8U && m.depth() != CV_16U))
             throw io_error("label mask '" + path + "' must be a 1-channel 8- or 16-bit image");
         ::cv::Mat wide;

@@ -20,10 +20,12 @@
 /// An invalid pixel never enters a neighbour's normal (the stencil goes one-sided around it), the
 /// median or the plane fit.
 ///
-/// Errors: `vita::shape_error` for a depth map that is not (H, W) with H, W > 0 or a mask of another
-/// shape; `vita::argument_error` when no pixel has valid depth, when the traversable valid pixels
-/// do not determine a plane (fewer than 3, or collinear) and no `fallback` region is set, and for
-/// out-of-range parameters.
+/// Errors: `vita::shape_error` for a depth map that is not (H, W) with H, W > 0, and its
+/// `shape_mismatch_error` for a mask of another shape; `vita::argument_error` for out-of-range
+/// parameters, and its causes `no_valid_depth_error` when no pixel has valid depth,
+/// `degenerate_ground_plane_error` when the traversable valid pixels do not determine a plane
+/// (fewer than 3, or collinear) and no `fallback` region does, `empty_traversable_error` (a
+/// degenerate ground plane) when there are none at all.
 ///
 /// @code
 /// vita::geometry::pseudo_labeler<> labeler{vita::geometry::depth_kind::depth};
@@ -222,6 +224,15 @@ private:
     }
 };
 
+/// Throws `empty_traversable_error` when `selected` (the ground points of valid depth) is 0, else
+/// `degenerate_ground_plane_error`: the points exist but lie on a line or are fewer than 3.
+[[noreturn]] inline void throw_no_ground(std::int64_t selected, const std::string& message)
+{
+    if (selected == 0)
+        throw empty_traversable_error(message);
+    throw degenerate_ground_plane_error(message);
+}
+
 }  // namespace detail
 
 /// Geometric pseudo-label generator: a template over the projection and plane-fit policies, with
@@ -336,7 +347,7 @@ private:
         // 1. inverse depth, 0 where invalid
         const std::int64_t valid_depth = detail::inverse_depth_pass(depth.data, p.d.get(), n, input);
         if (valid_depth == 0)
-            throw argument_error("argument 'depth' has no valid pixel: all " + std::to_string(n) +
+            throw no_valid_depth_error("argument 'depth' has no valid pixel: all " + std::to_string(n) +
                                  " values are 0, negative, NaN or infinite (read as " + to_string(input) + ")");
 
         // 2. scale
@@ -386,7 +397,8 @@ private:
     };
 
     /// Step 4: the ground plane by the fit policy over the selected valid points; where they give
-    /// none, over the valid points of the `fallback` region, or an `argument_error`.
+    /// none, over the valid points of the `fallback` region, or an `empty_traversable_error` (no
+    /// point) or `degenerate_ground_plane_error` (too few, or collinear), both `argument_error`s.
     template <class T>
     ground_fit fit_ground(const detail::point_image<T>& p) const
     {
@@ -396,7 +408,7 @@ private:
                                  " pixels of valid depth, which do not determine a ground plane "
                                  "(fewer than 3, or all on one line)";
         if (!fallback)
-            throw argument_error(seen + "; mark more ground or set a fallback prior_region");
+            detail::throw_no_ground(p.points().count(), seen + "; mark more ground or set a fallback prior_region");
         const prior_region region = *fallback;
         const std::int64_t rows = p.rows, cols = p.cols;
         const auto in_region = make_buffer_for_overwrite<T>(static_cast<std::size_t>(rows * cols));
@@ -405,10 +417,11 @@ private:
                 const std::int64_t i = r * cols + c;
                 in_region[i] = p.d[i] > T(0) && region.contains(r, c, rows, cols) ? T(1) : T(0);
             }
-        const std::optional<ground_plane> plane =
-            plane_fit(point_set<T>{p.x.get(), p.y.get(), p.z.get(), in_region.get(), rows * cols});
+        const point_set<T> region_points{p.x.get(), p.y.get(), p.z.get(), in_region.get(), rows * cols};
+        const std::optional<ground_plane> plane = plane_fit(region_points);
         if (!plane)
-            throw argument_error(seen + ", and neither does the fallback prior_region (too few valid pixels)");
+            detail::throw_no_ground(region_points.count(),
+                                    seen + ", and neither does the fallback prior_region (too few valid pixels)");
         return {projection.orient(*plane), true};
     }
 

@@ -58,11 +58,11 @@ inline std::string header_value(const std::string& header, const std::string& ke
 {
     const auto k = header.find("'" + key + "'");
     if (k == std::string::npos)
-        throw io_error("'" + file + "' is not a valid .npy file: header has no '" + key + "' entry");
+        throw corrupt_file_error("'" + file + "' is not a valid .npy file: header has no '" + key + "' entry");
     auto colon = header.find(':', k);
     auto begin = header.find_first_not_of(' ', colon + 1);
     if (colon == std::string::npos || begin == std::string::npos)
-        throw io_error("'" + file + "' is not a valid .npy file: malformed header entry '" + key + "'");
+        throw corrupt_file_error("'" + file + "' is not a valid .npy file: malformed header entry '" + key + "'");
     std::size_t end;
     if (header[begin] == '(')
         end = header.find(')', begin) + 1;
@@ -71,7 +71,7 @@ inline std::string header_value(const std::string& header, const std::string& ke
     else
         end = header.find_first_of(",}", begin);
     if (end == std::string::npos || end == 0)
-        throw io_error("'" + file + "' is not a valid .npy file: malformed header entry '" + key + "'");
+        throw corrupt_file_error("'" + file + "' is not a valid .npy file: malformed header entry '" + key + "'");
     return header.substr(begin, end - begin);
 }
 
@@ -89,10 +89,10 @@ inline shape_t parse_shape(const std::string& text, const std::string& file)
         try {
             v = std::stoll(text.substr(i), &used);
         } catch (const std::exception&) {
-            throw io_error("'" + file + "' has a malformed shape " + text);
+            throw corrupt_file_error("'" + file + "' has a malformed shape " + text);
         }
         if (v < 0)
-            throw io_error("'" + file + "' has a negative extent in shape " + text);
+            throw corrupt_file_error("'" + file + "' has a negative extent in shape " + text);
         shape.push_back(v);
         i += used;
     }
@@ -122,27 +122,27 @@ npy_array<T> read_npy(const std::string& path)
         throw io_error("cannot open '" + path + "' for reading");
     char magic[8];
     if (!in.read(magic, 8) || std::memcmp(magic, "\x93NUMPY", 6) != 0)
-        throw io_error("'" + path + "' is not a .npy file (bad magic)");
+        throw corrupt_file_error("'" + path + "' is not a .npy file (bad magic)");
     const int major = static_cast<unsigned char>(magic[6]);
     std::uint32_t header_len = 0;
     if (major == 1) {
         unsigned char b[2];
         if (!in.read(reinterpret_cast<char*>(b), 2))
-            throw io_error("'" + path + "' is truncated in its header");
+            throw corrupt_file_error("'" + path + "' is truncated in its header");
         header_len = b[0] | (b[1] << 8);
     } else if (major == 2 || major == 3) {
         unsigned char b[4];
         if (!in.read(reinterpret_cast<char*>(b), 4))
-            throw io_error("'" + path + "' is truncated in its header");
+            throw corrupt_file_error("'" + path + "' is truncated in its header");
         header_len = b[0] | (b[1] << 8) | (b[2] << 16) | (std::uint32_t(b[3]) << 24);
     } else {
         throw io_error("'" + path + "' has unsupported .npy format version " + std::to_string(major));
     }
     if (header_len > (1u << 20))
-        throw io_error("'" + path + "' has an implausible header length " + std::to_string(header_len));
+        throw corrupt_file_error("'" + path + "' has an implausible header length " + std::to_string(header_len));
     std::string header(header_len, '\0');
     if (!in.read(header.data(), header_len))
-        throw io_error("'" + path + "' is truncated in its header");
+        throw corrupt_file_error("'" + path + "' is truncated in its header");
 
     const std::string descr = detail::header_value(header, "descr", path);
     const std::string fortran = detail::header_value(header, "fortran_order", path);
@@ -167,7 +167,7 @@ npy_array<T> read_npy(const std::string& path)
                        "; supported: float32, float64, uint8, uint16, int16, int32, int64, bool (little-endian)");
     std::vector<char> bytes(n * elem);
     if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
-        throw io_error("'" + path + "' is truncated: expected " + std::to_string(n) + " elements of shape " +
+        throw corrupt_file_error("'" + path + "' is truncated: expected " + std::to_string(n) + " elements of shape " +
                        to_string(result.shape));
     if (d == "<f4")
         detail::convert<T, float>(bytes.data(), n, result.values);

@@ -51,12 +51,12 @@ public:
                            "format before PyTorch 1.6) or a plain pickle, which vita does not read; load it in " +
                            "Python and save it again with torch.save");
         } else {
-            throw io_error("'" + path_ + "' is not a checkpoint: a torch.save file is a zip archive");
+            throw corrupt_file_error("'" + path_ + "' is not a checkpoint: a torch.save file is a zip archive");
         }
         try {
             reader_ = std::make_unique<caffe2::serialize::PyTorchStreamReader>(path_);
         } catch (const c10::Error& e) {
-            throw io_error("cannot read checkpoint '" + path_ + "' (truncated or corrupt): " +
+            throw corrupt_file_error("cannot read checkpoint '" + path_ + "' (truncated or corrupt): " +
                            e.what_without_backtrace());
         }
     }
@@ -76,7 +76,7 @@ public:
     torch::Tensor read_record(const std::string& name) const
     {
         if (!has_record(name))
-            throw io_error("checkpoint '" + path_ + "' has no record '" + name + "'");
+            throw missing_key_error("checkpoint '" + path_ + "' has no record '" + name + "'");
         return guarded([&] {
             auto [data, size] = reader_->getRecord(name);
             // The tensor's deleter owns the record's buffer.
@@ -93,7 +93,7 @@ private:
         try {
             return f();
         } catch (const c10::Error& e) {
-            throw io_error("cannot read checkpoint '" + path_ + "' (truncated or corrupt): " +
+            throw corrupt_file_error("cannot read checkpoint '" + path_ + "' (truncated or corrupt): " +
                            e.what_without_backtrace());
         }
     }

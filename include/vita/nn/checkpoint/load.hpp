@@ -45,7 +45,7 @@ inline value read_checkpoint(const std::string& path)
         const auto bytes = zip.read_record(name);
         const auto expected = numel * static_cast<std::int64_t>(c10::elementSize(dtype));
         if (bytes.numel() != expected)
-            throw io_error("checkpoint '" + path + "' is corrupt: record '" + name + "' holds " +
+            throw corrupt_file_error("checkpoint '" + path + "' is corrupt: record '" + name + "' holds " +
                            std::to_string(bytes.numel()) + " bytes but its storage of " + std::to_string(numel) +
                            " " + c10::toString(dtype) + " elements needs " + std::to_string(expected));
         // The storage views the record's buffer; the deleter keeps the buffer alive.

@@ -128,6 +128,8 @@ inline load_result load_state_dict(torch::nn::Module& module, const state_dict& 
                        " tensors are unexpected: " + detail::quoted_list(result.unexpected);
         if (!mis_shaped.empty())
             throw shape_error(message + " (a checkpoint of another model size?)");
+        if (key_error && !result.missing.empty())
+            throw missing_key_error(message);
         throw io_error(message);
     }
 

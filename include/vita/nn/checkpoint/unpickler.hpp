@@ -181,7 +181,7 @@ public:
 private:
     [[noreturn]] void fail(std::size_t at, const std::string& what, const std::string& hint = "") const
     {
-        throw io_error(what + " at offset " + std::to_string(at) + " in " + source_ + hint);
+        throw corrupt_file_error(what + " at offset " + std::to_string(at) + " in " + source_ + hint);
     }
 
     void need(std::size_t n, std::size_t at) const

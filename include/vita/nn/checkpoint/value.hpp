@@ -180,7 +180,7 @@ public:
     {
         if (const value* v = find(key))
             return *v;
-        throw io_error("no key '" + key + "'");
+        throw missing_key_error("no key '" + key + "'");
     }
     void set(value key, value v)
     {

@@ -63,7 +63,7 @@ inline Sam2InitReport init_from_sam2(VitaModelImpl& model, const checkpoint::sta
     const auto need = [&](const std::string& key) -> const torch::Tensor& {
         const torch::Tensor* t = sam2.find(key);
         if (!t)
-            throw io_error(source + " has no tensor '" + key + "', which a SAM2 image model has");
+            throw missing_key_error(source + " has no tensor '" + key + "', which a SAM2 image model has");
         return *t;
     };
     std::set<std::string> used;
@@ -140,7 +140,7 @@ inline VitaConfig read_vita_config(const std::string& path)
     const auto top = checkpoint::read_checkpoint(path);
     const checkpoint::value* cfg = top.is(checkpoint::value::kind::dict) ? top.as_dict().find("vita_config") : nullptr;
     if (!cfg || !cfg->is(checkpoint::value::kind::dict))
-        throw io_error("file '" + path + "' is not a ViTA model file: it has no 'vita_config' dict (write one with "
+        throw missing_key_error("file '" + path + "' is not a ViTA model file: it has no 'vita_config' dict (write one with "
                        "`vita model init`)");
     std::vector<std::pair<std::string, std::string>> kv;
     for (const auto& [k, v] : cfg->as_dict()) {
