@@ -43,8 +43,9 @@ endif()
 # and one line (test/usage_errors.sh); a small synthetic dataset is rendered and evaluated, its
 # evaluation table asserted within a tolerance (test/check_synth_evaluation.py); and the batch
 # pseudo-labeller labels its training split (twice: the second run must skip every image it
-# already labelled); the corruption suite writes its layout, skips it on a second run and gives the
-# same bytes for one and two threads (test/check_corrupt.sh).
+# already labelled) and skips or stops on failing images (test/on_error.sh); the corruption suite
+# writes its layout, skips it on a second run and gives the same bytes for one and two threads
+# (test/check_corrupt.sh).
 if(VITA_BUILD_TESTS)
   set(_cli $<TARGET_FILE:vita_cli>)
   set(_work ${CMAKE_CURRENT_BINARY_DIR}/cli-test)
@@ -71,6 +72,8 @@ if(VITA_BUILD_TESTS)
     set_tests_properties("cli: train and eval end to end, resume after a stop and after SIGKILL, broken data named"
       PROPERTIES TIMEOUT 900 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
   endif()
+  add_test(NAME "cli: pseudo-labels --on-error skip counts images by cause, stop names the file"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/on_error.sh ${_cli} ${_work}-on-error)
   add_test(NAME "cli: corrupt writes the ImageNet-C layout, resumably and the same for any thread count"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/check_corrupt.sh ${_cli} ${_work}-corrupt)
 endif()

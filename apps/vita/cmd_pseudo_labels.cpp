@@ -2,9 +2,13 @@
 // label masks: slope and elevation risk maps, a validity mask and optional preview panels.
 // Images are labelled in parallel, skipped when their outputs exist (every output is written
 // under a temporary name and renamed, so one that exists is complete), split with --shard i/n,
-// and a failing image is reported in the summary and skipped.
+// and a failing image stops the batch (--on-error stop) or, when its cause lies in the image's
+// content (no ground, no valid depth), is skipped and counted by cause (--on-error skip).
 #include <algorithm>
+#include <atomic>
+#include <cmath>
 #include <cstdint>
+#include <map>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -13,9 +17,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#ifdef __GLIBC__
-#endif
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -39,7 +40,7 @@ struct pseudo_label_args
 {
     std::string depth_dir, labels_dir, images_dir, out_dir, class_map;
     std::string depth_kind, coordinates = "unit", plane_fit = "lsq", border = "one-sided", occlusion = "one-sided",
-                            scale = "median", format = "npy", shard = "0/1";
+                            scale = "median", format = "npy", shard = "0/1", on_error = "stop";
     double depth_scale = 1.0, beta = 3.0, edge_ratio = 2.0;
     int irls_iterations = 10;
     std::vector<double> intrinsics, fallback;
@@ -53,15 +54,15 @@ std::pair<std::size_t, std::size_t> parse_shard(const std::string& s)
     const auto slash = s.find('/');
     std::size_t i = 0, n = 0;
     try {
-        if (slash == std::string::npos)
+        if (slash == std::string::npos || s.find('-') != std::string::npos)
             throw std::invalid_argument(s);
         i = std::stoul(s.substr(0, slash));
         n = std::stoul(s.substr(slash + 1));
     } catch (const std::exception&) {
-        throw vita::argument_error("--shard must read i/n (e.g. 0/4), got '" + s + "'");
+        throw CLI::ValidationError("--shard", "must read i/n (e.g. 0/4), got '" + s + "'");
     }
     if (n == 0 || i >= n)
-        throw vita::argument_error("--shard i/n needs 0 <= i < n, got '" + s + "'");
+        throw CLI::ValidationError("--shard", "i/n needs 0 <= i < n, got '" + s + "'");
     return {i, n};
 }
 
@@ -95,6 +96,20 @@ struct failure
 {
     std::string stem, reason;
 };
+
+/// The name of the cause of `e` when it lies in one image's content, which `--on-error skip`
+/// skips (no ground to fit, no valid depth); none for every other error (a corrupt or missing
+/// file, a mask of another size, an unwritable output), which stops the batch in either mode.
+std::optional<std::string> skippable_cause(const std::exception& e)
+{
+    if (dynamic_cast<const vita::empty_traversable_error*>(&e))
+        return "empty traversable mask";
+    if (dynamic_cast<const vita::degenerate_ground_plane_error*>(&e))
+        return "degenerate ground plane";
+    if (dynamic_cast<const vita::no_valid_depth_error*>(&e))
+        return "no valid depth";
+    return std::nullopt;
+}
 
 template <class Labeler>
 void run_batch(const pseudo_label_args& a, Labeler labeler, const vita::cv::pseudo_label_file_options& files)
@@ -148,11 +163,22 @@ void run_batch(const pseudo_label_args& a, Labeler labeler, const vita::cv::pseu
     const std::size_t listed = jobs.size() + failures.size();
     fs::create_directories(a.out_dir);
     std::mutex mutex;
-    std::int64_t pixels = 0, valid_pixels = 0, fallbacks = 0, labelled = 0, skipped = 0;
+    std::int64_t pixels = 0, valid_pixels = 0, fallbacks = 0, labelled = 0, skipped = 0, not_started = 0;
+    std::vector<failure> skipped_on_error;                 // reason = the message
+    std::map<std::string, std::int64_t> skipped_by_cause;  // cause name -> images
+    const bool skip_content_errors = a.on_error == "skip";
+    std::atomic<bool> stop{!failures.empty()};  // a failure that is not skipped: start no more images
     vita::app::progress_bar progress("pseudo-labels", jobs.size());
     vita::app::parallel_for(jobs.size(), a.threads, [&](std::size_t k) {
         const auto& job = jobs[k];
+        if (stop) {
+            std::lock_guard<std::mutex> lock(mutex);
+            ++not_started;
+            progress.advance();
+            return;
+        }
         std::optional<failure> failed;
+        std::optional<std::string> cause;
         vita::cv::pseudo_label_file_summary s;
         bool done = false;
         try {
@@ -165,13 +191,22 @@ void run_batch(const pseudo_label_args& a, Labeler labeler, const vita::cv::pseu
                 s = vita::cv::label_files(labeler, job, files);
             }
         } catch (const std::exception& e) {
-            failed = failure{job.stem, e.what()};
+            std::string what = e.what();
+            if (what.rfind("vita: ", 0) == 0)
+                what.erase(0, 6);
+            failed = failure{job.stem, "depth map '" + job.depth_path + "': " + what};
+            if (skip_content_errors)
+                cause = skippable_cause(e);
         }
         {
             std::lock_guard<std::mutex> lock(mutex);
-            if (failed)
+            if (failed && cause) {
+                skipped_on_error.push_back(*failed);
+                ++skipped_by_cause[*cause];
+            } else if (failed) {
                 failures.push_back(*failed);
-            else if (done)
+                stop = true;
+            } else if (done)
                 ++skipped;
             else {
                 ++labelled;
@@ -185,13 +220,25 @@ void run_batch(const pseudo_label_args& a, Labeler labeler, const vita::cv::pseu
 
     const double seconds = progress.elapsed_seconds();
     const double invalid_share = pixels ? 1.0 - static_cast<double>(valid_pixels) / static_cast<double>(pixels) : 0.0;
-    std::sort(failures.begin(), failures.end(), [](const auto& x, const auto& y) { return x.stem < y.stem; });
+    const auto by_stem = [](const auto& x, const auto& y) { return x.stem < y.stem; };
+    std::sort(failures.begin(), failures.end(), by_stem);
+    std::sort(skipped_on_error.begin(), skipped_on_error.end(), by_stem);
     std::printf("vita pseudo-labels: %zu images in shard %zu/%zu: %lld labelled, %lld skipped (outputs exist), "
-                "%zu failed; %.2f s, %.1f labelled/s\n",
-                listed, shard, shards, static_cast<long long>(labelled), static_cast<long long>(skipped), failures.size(), seconds,
+                "%zu skipped on error, %zu failed, %lld not started; %.2f s, %.1f labelled/s\n",
+                listed, shard, shards, static_cast<long long>(labelled), static_cast<long long>(skipped),
+                skipped_on_error.size(), failures.size(), static_cast<long long>(not_started), seconds,
                 seconds > 0 ? static_cast<double>(labelled) / seconds : 0.0);
     std::printf("invalid pixels: %.3f%% of %lld; ground plane from the fallback region: %lld images\n",
                 100.0 * invalid_share, static_cast<long long>(pixels), static_cast<long long>(fallbacks));
+    if (!skipped_on_error.empty()) {
+        // "skipped 3: empty traversable mask 2, degenerate ground plane 1", causes by name
+        std::string counts;
+        for (const auto& [name, n] : skipped_by_cause)
+            counts += (counts.empty() ? "" : ", ") + name + " " + std::to_string(n);
+        std::printf("skipped %zu: %s\n", skipped_on_error.size(), counts.c_str());
+    }
+    for (const auto& f : skipped_on_error)
+        std::printf("skipped %s: %s\n", f.stem.c_str(), f.reason.c_str());
     for (const auto& f : failures)
         std::printf("failed %s: %s\n", f.stem.c_str(), f.reason.c_str());
 
@@ -199,22 +246,54 @@ void run_batch(const pseudo_label_args& a, Labeler labeler, const vita::cv::pseu
                  {"shard", a.shard},
                  {"labelled", labelled},
                  {"skipped", skipped},
+                 {"skipped_on_error", json::object()},
+                 {"skipped_images", json::array()},
                  {"failed", json::array()},
+                 {"not_started", not_started},
                  {"pixels", pixels},
                  {"invalid_pixel_share", invalid_share},
                  {"fallback_images", fallbacks},
                  {"seconds", seconds}};
+    for (const auto& [name, n] : skipped_by_cause)
+        summary["skipped_on_error"][name] = n;
+    for (const auto& f : skipped_on_error)
+        summary["skipped_images"].push_back({{"stem", f.stem}, {"reason", f.reason}});
     for (const auto& f : failures)
         summary["failed"].push_back({{"stem", f.stem}, {"reason", f.reason}});
     const std::string summary_path = a.out_dir + "/pseudo_labels_summary_" + std::to_string(shard) + "_of_" +
                                      std::to_string(shards) + ".json";
     std::ofstream(summary_path) << summary.dump(2) << '\n';
     if (!failures.empty())
-        throw std::runtime_error(std::to_string(failures.size()) + " images failed (listed above; the others are done)");
+        throw std::runtime_error("stopped on image " + failures.front().stem + ": " + failures.front().reason + " (" +
+                                 std::to_string(failures.size()) + " failed, " + std::to_string(not_started) +
+                                 " not started; a rerun resumes)");
+}
+
+/// The option values that CLI11's validators cannot check alone, as usage errors (status 2)
+/// before any image is read: the shard, the intrinsics and the fallback region.
+void check_usage(const pseudo_label_args& a)
+{
+    parse_shard(a.shard);
+    if (!a.intrinsics.empty()) {
+        if (a.intrinsics.size() != 4)
+            throw CLI::ValidationError("--intrinsics", "needs four values fx,fy,cx,cy");
+        if (!(a.intrinsics[0] > 0 && a.intrinsics[1] > 0 && std::isfinite(a.intrinsics[0]) &&
+              std::isfinite(a.intrinsics[1]) && std::isfinite(a.intrinsics[2]) && std::isfinite(a.intrinsics[3])))
+            throw CLI::ValidationError("--intrinsics", "fx and fy must be > 0 and all four finite");
+    }
+    if (!a.fallback.empty()) {
+        if (a.fallback.size() != 2)
+            throw CLI::ValidationError("--fallback-prior", "needs two values height,width (fractions of the image)");
+        for (const double f : a.fallback)
+            if (!(f > 0 && f <= 1))
+                throw CLI::ValidationError("--fallback-prior", "height and width must lie in (0, 1], got " +
+                                                                   std::to_string(f));
+    }
 }
 
 void run_pseudo_labels(const pseudo_label_args& a)
 {
+    check_usage(a);
     vita::cv::pseudo_label_file_options files;
     files.depth_scale = a.depth_scale;
     files.format = a.format == "png16" ? vita::cv::risk_format::png16 : vita::cv::risk_format::npy;
@@ -222,10 +301,6 @@ void run_pseudo_labels(const pseudo_label_args& a)
     if (!a.class_map.empty())
         files.traversable_classes = read_class_map(a.class_map);
     const bool metric = !a.intrinsics.empty();
-    if (metric && a.intrinsics.size() != 4)
-        throw vita::argument_error("--intrinsics needs four values fx,fy,cx,cy");
-    if (!a.fallback.empty() && a.fallback.size() != 2)
-        throw vita::argument_error("--fallback-prior needs two values height,width (fractions of the image)");
     const bool robust = a.plane_fit == "irls";
     if (metric && robust)
         run_batch(a, geo::pseudo_labeler<geo::pinhole, geo::irls>{}, files);
@@ -298,7 +373,14 @@ void add_pseudo_labels(CLI::App& parent)
     cmd->add_flag("--preview", a.preview, "Also write <stem>_preview.png: image, depth, slope, elevation, validity");
     cmd->add_flag("--overwrite", a.overwrite, "Relabel images whose outputs exist (default: skip them)");
     cmd->add_option("--shard", a.shard, "Label only shard i of n: images k with k mod n == i, by sorted name")->capture_default_str();
-    cmd->add_option("--threads", a.threads, "Worker threads (0 = all cores)")->capture_default_str();
+    cmd->add_option("--threads", a.threads, "Worker threads (0 = all cores)")->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--on-error", a.on_error,
+                    "An image that fails: 'stop' (start no more images, exit 1 naming it) or 'skip' when the cause "
+                    "lies in its content (empty traversable mask, degenerate ground plane, no valid depth; counted "
+                    "by cause in the summary). A corrupt or missing file, a mask of another size or an unwritable "
+                    "output stops in either mode")->capture_default_str()
+        ->check(CLI::IsMember({"stop", "skip"}));
     cmd->callback([args] { run_pseudo_labels(*args); });
 }
 

@@ -36,6 +36,22 @@ expect 2 "vita: error: The following argument was not expected: --bogus (see 'vi
 expect 2 "vita: error: Could not convert: --scenes = many (see 'vita synth --help')" \
     -- "$vita" synth --out "$work/s" --scenes many
 expect 2 "vita: error: --depth is required (see 'vita pseudo-labels --help')" -- "$vita" pseudo-labels
+# invalid option values of pseudo-labels are usage errors, found before any image is read
+pl=("$vita" pseudo-labels --depth "$work" --labels "$work" --out "$work/pl" --depth-kind depth)
+expect 2 "--depth-kind: disparity not in {depth,inverse_depth} (see 'vita pseudo-labels --help')" \
+    -- "$vita" pseudo-labels --depth "$work" --labels "$work" --out "$work/pl" --depth-kind disparity
+expect 2 "--occlusion: sideways not in {one-sided,keep,invalid}" -- "${pl[@]}" --occlusion sideways
+expect 2 "--on-error: ignore not in {stop,skip}" -- "${pl[@]}" --on-error ignore
+expect 2 "--beta: Value -1 not in range 0" -- "${pl[@]}" --beta -1
+expect 2 "--depth-scale: Value 0 not in range 0" -- "${pl[@]}" --depth-scale 0
+expect 2 "--edge-ratio: Value 0.5 not in range" -- "${pl[@]}" --edge-ratio 0.5
+expect 2 "--irls-iterations: Value 0 not in range" -- "${pl[@]}" --irls-iterations 0
+expect 2 "--threads: Value -2 not in range 0" -- "${pl[@]}" --threads -2
+expect 2 "--shard: must read i/n (e.g. 0/4), got '1-4' (see 'vita pseudo-labels --help')" -- "${pl[@]}" --shard 1-4
+expect 2 "--shard: i/n needs 0 <= i < n, got '4/4'" -- "${pl[@]}" --shard 4/4
+expect 2 "--fallback-prior: height and width must lie in (0, 1], got 1.500000" -- "${pl[@]}" --fallback-prior 0.25,1.5
+expect 2 "--intrinsics: fx and fy must be > 0 and all four finite" -- "${pl[@]}" --intrinsics 0,100,32,24
+expect 2 "--intrinsics: At least 4 required but received 3" -- "${pl[@]}" --intrinsics 1,2,3
 expect 2 "vita: error: A subcommand is required (see 'vita data --help')" -- "$vita" data
 expect 2 "vita: error: --dataset is required (see 'vita data check --help')" -- "$vita" data check --root "$work"
 expect 1 "does not exist" -- "$vita" data check --dataset cityscapes --root "$work" --split val
