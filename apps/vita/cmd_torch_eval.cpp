@@ -32,6 +32,7 @@
 #include <vita/version.hpp>
 
 #include "registry.hpp"
+#include "torch_commands.hpp"
 #include "training_data.hpp"
 
 namespace vita::app {
@@ -337,8 +338,7 @@ void evaluate(const eval_run& run)
 void add_eval(CLI::App& parent)
 {
     auto run = std::make_shared<eval_run>();
-    auto* cmd = parent.add_subcommand("eval", "evaluate a ViTA model file: IoU/precision/recall at 0.5, PR curves and "
-                                              "AP per domain, for T and for P alone");
+    auto* cmd = parent.add_subcommand("eval", torch_command_description("eval"));
     cmd->add_option("--model", run->model, "a ViTA model file or training checkpoint (RUN/best.pt)")
         ->required()
         ->check(CLI::ExistingFile);

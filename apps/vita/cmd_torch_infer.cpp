@@ -34,6 +34,7 @@
 
 #include "progress.hpp"
 #include "registry.hpp"
+#include "torch_commands.hpp"
 
 namespace vita::app {
 namespace {
@@ -197,8 +198,7 @@ void infer(const infer_run& run)
 void add_infer(CLI::App& parent)
 {
     auto run = std::make_shared<infer_run>();
-    auto* cmd = parent.add_subcommand("infer", "run a ViTA model file on a folder of images: P, C, R_slope, R_elev, T "
-                                               "per image and a colour panel");
+    auto* cmd = parent.add_subcommand("infer", torch_command_description("infer"));
     cmd->add_option("--model", run->model, "a ViTA model file (vita model init, or a trained one)")
         ->required()
         ->check(CLI::ExistingFile);

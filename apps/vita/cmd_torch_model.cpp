@@ -26,6 +26,7 @@
 
 #include "config_file.hpp"
 #include "registry.hpp"
+#include "torch_commands.hpp"
 
 namespace vita::app {
 namespace {
@@ -142,7 +143,7 @@ void add_config_options(CLI::App& cmd, model_run& run)
 
 void add_model(CLI::App& parent)
 {
-    auto* cmd = parent.add_subcommand("model", "the ViTA model: parameter counts of a configuration, model files");
+    auto* cmd = parent.add_subcommand("model", torch_command_description("model"));
     cmd->require_subcommand(1);
 
     auto run_info = std::make_shared<model_run>();

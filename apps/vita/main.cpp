@@ -2,11 +2,16 @@
 // (see registry.hpp); `vita --help` lists them and `vita <command> --help` documents each.
 // Exit status: 0 on success, 1 when a command fails on its input (a vita:: error), 2 on a usage
 // error (one line on stderr); commands report a bad option value as a usage error by throwing
-// CLI::ValidationError.
+// CLI::ValidationError. The commands that need LibTorch live in a module loaded only when one of
+// them is named (torch_commands.hpp), so that the others start fast.
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <functional>
+#include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -14,6 +19,13 @@
 #include <vita/version.hpp>
 
 #include "registry.hpp"
+
+#ifdef VITA_APP_TORCH_MODULE
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include "torch_commands.hpp"
+#endif
 
 namespace {
 
@@ -32,6 +44,39 @@ std::string command_path(const CLI::App& app)
     return path;
 }
 
+#ifdef VITA_APP_TORCH_MODULE
+/// Whether the command line names a torch command: its first argument that is not an option
+/// (the program's own options, --help and --version, take no value).
+bool names_torch_command(int argc, char** argv)
+{
+    for (int i = 1; i < argc; ++i)
+        if (argv[i][0] != '-') {
+            const std::string name = argv[i];
+            return std::any_of(std::begin(vita::app::torch_commands), std::end(vita::app::torch_commands),
+                               [&](const auto& c) { return name == c.name; });
+        }
+    return false;
+}
+
+/// Loads the torch commands' module, whose registrars add its commands to the registry; it lies
+/// at VITA_APP_TORCH_MODULE relative to this program's folder.
+void load_torch_commands()
+{
+    std::string self(4096, '\0');
+    const ssize_t n = readlink("/proc/self/exe", self.data(), self.size());
+    if (n <= 0 || static_cast<std::size_t>(n) >= self.size())
+        throw std::runtime_error("cannot find this program's path (/proc/self/exe) to load its LibTorch commands");
+    self.resize(static_cast<std::size_t>(n));
+    const std::string path = self.substr(0, self.rfind('/') + 1) + VITA_APP_TORCH_MODULE;
+    if (!dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL))
+        throw std::runtime_error("cannot load the LibTorch commands '" + path + "': " + dlerror());
+    for (const auto& c : vita::app::torch_commands)
+        if (std::none_of(vita::app::registry().begin(), vita::app::registry().end(),
+                         [&](const auto& r) { return r.name == c.name; }))
+            throw std::runtime_error("'" + path + "' does not register the command '" + c.name + "'");
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -41,10 +86,27 @@ int main(int argc, char** argv)
     CLI::App app{"vita: reliable traversability estimation from a single RGB image"};
     app.set_version_flag("--version", vita::version_string);
     app.require_subcommand(1);
-    auto commands = vita::app::registry();
-    std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+#ifdef VITA_APP_TORCH_MODULE
+    const bool torch = names_torch_command(argc, argv);
+    if (torch)
+        try {
+            load_torch_commands();
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "vita: error: %s\n", e.what());
+            return 1;
+        }
+#endif
+    std::vector<std::pair<std::string, std::function<void(CLI::App&)>>> commands;
+    for (const auto& c : vita::app::registry())
+        commands.emplace_back(c.name, c.add);
+#ifdef VITA_APP_TORCH_MODULE
+    if (!torch)  // listed by --help; a command line that names one loads the module instead
+        for (const auto& c : vita::app::torch_commands)
+            commands.emplace_back(c.name, [&c](CLI::App& parent) { parent.add_subcommand(c.name, c.description); });
+#endif
+    std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     for (const auto& c : commands)
-        c.add(app);
+        c.second(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
