@@ -30,6 +30,7 @@
 
 #include "registry.hpp"
 #include "tiles.hpp"
+#include "torch_commands.hpp"
 #include "training_data.hpp"
 
 namespace vita::app {
@@ -224,9 +225,7 @@ void diversity(const diversity_run& run)
 void add_diversity(CLI::App& parent)
 {
     auto run = std::make_shared<diversity_run>();
-    auto* cmd = parent.add_subcommand(
-        "diversity", "Fig. 4: token maps and inter-token variance of models trained with different strategies "
-                     "(PDT, WTA, aMCL), and the variance near label boundaries vs elsewhere");
+    auto* cmd = parent.add_subcommand("diversity", torch_command_description("diversity"));
     cmd->add_option("--model", run->models, "NAME=FILE, once per model (at least two; each with >= 2 semantic tokens)")
         ->required();
     cmd->add_option("--data", run->data.root, "the data folder (vita synth layout, or <split>/images,labels[,depth])")
