@@ -113,24 +113,33 @@ double sorted_lower_median_inverse_depth(const vita::test::rendering& scene)
 
 /// A straightforward scalar version of the labeller's steps for a given ground plane (which it
 /// orients as the labeller does): one pixel at a time, the stencil's rules as branches, the
-/// neighbours looked up by (r, c). It shares with the library only the formulas of the projection,
-/// the slope risk and the elevation risk, each evaluated in the same element type, so the
-/// labeller's baseline copy, compiled for the same instruction set as this test, must give
-/// exactly its labels.
+/// neighbours looked up by (r, c), the depth quantum estimated by a plain scan (or `declared`).
+/// It shares with the library only the formulas of the projection, the slope risk and the
+/// elevation risk, each evaluated in the same element type, so the labeller's baseline copy,
+/// compiled for the same instruction set as this test, must give exactly its labels.
 template <class T, class Projection>
 struct reference_labels
 {
     image<T> slope, elevation, valid;
     std::vector<T> x, y, z, d;  ///< the points and the normalised inverse depth (0 where invalid)
     double median = 0;
+    double quantum = 0;  ///< the depth quantum used
     std::int64_t valid_pixels = 0;
 
     reference_labels(const image<T>& input, depth_kind kind, const Projection& projection, scale_rule scale,
-                     const central_differences& stencil, const ground_plane& fitted, double beta)
+                     const central_differences& stencil, const ground_plane& fitted, double beta,
+                     std::optional<double> declared = std::nullopt)
         : slope(input.rows, input.cols), elevation(input.rows, input.cols), valid(input.rows, input.cols)
     {
         const std::int64_t rows = input.rows, cols = input.cols;
         const auto n = static_cast<std::size_t>(rows * cols);
+        // the quantum: the smallest non-zero step between consecutive valid (finite, > 0) values
+        const auto usable = [](T v) { return std::isfinite(v) && v > 0; };
+        T smallest = std::numeric_limits<T>::infinity();
+        for (std::size_t i = 1; i < n; ++i)
+            if (usable(input.values[i - 1]) && usable(input.values[i]) && input.values[i] != input.values[i - 1])
+                smallest = std::min(smallest, std::abs(input.values[i] - input.values[i - 1]));
+        quantum = declared ? *declared : std::isfinite(smallest) ? static_cast<double>(smallest) : 0.0;
         x.assign(n, 0), y.assign(n, 0), z.assign(n, 0), d.assign(n, 0);
         std::vector<T> valid_d;
         for (std::size_t i = 0; i < n; ++i) {
@@ -167,12 +176,22 @@ struct reference_labels
             return basic_vec3<T>{x[i], y[i], z[i]};
         };
         const T r2 = static_cast<T>(stencil.edge_ratio * stencil.edge_ratio);
-        const auto tangent = [&](const basic_vec3<T>& p0, std::optional<basic_vec3<T>> prev,
-                                 std::optional<basic_vec3<T>> next) -> basic_vec3<T> {
+        // the noise floor κ·q_d of the inverse depth d' = k·d: (q/k)·d'² for depth, k·q for inverse depth
+        const double k_scale = scale == scale_rule::median ? 1.0 / median : 1.0;
+        const T floor_quadratic = static_cast<T>(stencil.jump_quanta * (kind == depth_kind::depth ? quantum / k_scale : 0.0));
+        const T floor_constant = static_cast<T>(stencil.jump_quanta * (kind == depth_kind::depth ? 0.0 : quantum * k_scale));
+        const auto d_at = [&](std::int64_t r, std::int64_t c) { return d[static_cast<std::size_t>(r * cols + c)]; };
+        // the tangent at (r, c) along (dr, dc)
+        const auto tangent = [&](std::int64_t r, std::int64_t c, std::int64_t dr, std::int64_t dc) -> basic_vec3<T> {
+            const basic_vec3<T> p0 = *at(r, c);
+            const auto prev = at(r - dr, c - dc), next = at(r + dr, c + dc);
             if (prev && next) {
                 const basic_vec3<T> forward = *next - p0, backward = p0 - *prev;
                 const T f2 = squared_norm(forward), b2 = squared_norm(backward);
-                if (stencil.at_edges == occlusion::keep || (f2 <= r2 * b2 && b2 <= r2 * f2))
+                const T d0 = d_at(r, c);
+                const T bend = std::abs((d_at(r + dr, c + dc) - d0) - (d0 - d_at(r - dr, c - dc)));
+                const bool bends = bend > (floor_quadratic * d0) * d0 + floor_constant;
+                if (stencil.at_edges == occlusion::keep || !bends || (f2 <= r2 * b2 && b2 <= r2 * f2))
                     return forward + backward;  // central
                 if (stencil.at_edges == occlusion::invalid)
                     return {};
@@ -187,13 +206,13 @@ struct reference_labels
                 const auto p0 = at(r, c);
                 if (!p0)
                     continue;
-                const basic_vec3<T> normal =
-                    cross(tangent(*p0, at(r, c - 1), at(r, c + 1)), tangent(*p0, at(r - 1, c), at(r + 1, c)));
+                const auto i = static_cast<std::size_t>(r * cols + c);
+                // the elevation needs only the point
+                elevation.values[i] = elevation_risk(dot(*p0, g) - static_cast<T>(plane.offset), static_cast<T>(beta));
+                const basic_vec3<T> normal = cross(tangent(r, c, 0, 1), tangent(r, c, 1, 0));
                 if (!(squared_norm(normal) > 0))
                     continue;
-                const auto i = static_cast<std::size_t>(r * cols + c);
                 slope.values[i] = slope_risk(normal, g, d[i] * ratio);
-                elevation.values[i] = elevation_risk(dot(*p0, g) - static_cast<T>(plane.offset), static_cast<T>(beta));
                 valid.values[i] = 1;
                 ++valid_pixels;
             }
@@ -239,6 +258,7 @@ void check_equal(const Result& labels, const reference_labels<T, Projection>& re
     CHECK(first_difference(labels.valid, ref.valid) == "");
     CHECK(labels.valid_pixels == ref.valid_pixels);
     CHECK(labels.median_inverse_depth == ref.median);
+    CHECK(labels.depth_quantum == ref.quantum);
 }
 
 }  // namespace
@@ -411,6 +431,126 @@ TEMPLATE_TEST_CASE("ground next to an obstacle gets no slope spike with one-side
     CHECK(over(excluded.slope, next_to_box).max < zero_tol<TestType>);
 }
 
+namespace {
+
+/// A low camera (0.3 m up, pitched down 0.6 rad, f = 500 px at 512 × 384) over a floor with a box
+/// (0.6 m wide, 0.3 m deep, 0.1 m high, 0.5 m ahead) before a wall 1.5 m ahead. Near the camera
+/// the floor's depth changes by less than a millimetre per pixel row while the median is the
+/// wall's, so on a millimetre grid the near floor is a staircase of steps longer than the lateral
+/// pixel step: the ratio test alone takes most of it for depth jumps.
+vita::test::scene near_floor_scene()
+{
+    vita::test::scene s;
+    s.cam = s.cam.scaled(4);
+    s.cam.f = 500;
+    s.cam.height = 0.3;
+    s.cam.pitch = 0.6;
+    s.boxes.push_back({-0.3, 0.3, 0.5, 0.8, 0.1});
+    s.has_ramp = true;
+    s.slope = {1.5, 1.55};  // the wall
+    return s;
+}
+
+/// The rendered depth as the given kind in T, rounded to multiples of `quantum` (in that kind's unit).
+template <class T>
+image<T> quantised(const image<double>& depth, bool inverse, double quantum)
+{
+    image<T> out(depth.rows, depth.cols);
+    for (std::size_t i = 0; i < out.values.size(); ++i)
+        out.values[i] = static_cast<T>(std::round((inverse ? 1 / depth.values[i] : depth.values[i]) / quantum) * quantum);
+    return out;
+}
+
+/// Ground pixels with a box neighbour across a depth jump (not the crease where the box stands).
+auto next_to_box(const vita::test::rendering& scene)
+{
+    return [&scene](std::int64_t r, std::int64_t c) {
+        if (scene.label(r, c) != surface::ground)
+            return false;
+        const std::int64_t dr[] = {-1, 1, 0, 0}, dc[] = {0, 0, -1, 1};
+        for (int k = 0; k < 4; ++k) {
+            const std::int64_t rr = r + dr[k], cc = c + dc[k];
+            if (rr >= 0 && rr < scene.label.rows && cc >= 0 && cc < scene.label.cols &&
+                scene.label(rr, cc) == surface::box && scene.depth(rr, cc) < 0.9 * scene.depth(r, c))
+                return true;
+        }
+        return false;
+    };
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("quantised depth keeps the floor's slope risk low and still finds the occlusion edges",
+                   "[geometry][pseudo_labels][normals][quantised]", float, double)
+{
+    using T = TestType;
+    const auto s = near_floor_scene();
+    const auto scene = vita::test::render(s);
+    const auto mask = scene.mask(surface::ground);
+    const auto edge = next_to_box(scene);
+    const auto floor = [&](std::int64_t r, std::int64_t c) { return scene.label(r, c) == surface::ground && !edge(r, c); };
+    const auto vertical = [&](std::int64_t r, std::int64_t c) {  // the box's front and side faces
+        const vec3 x = scene.depth(r, c) * s.cam.ray(r, c);
+        return scene.label(r, c) == surface::box && std::abs(s.cam.height + x.y - s.boxes[0].height) > 1e-6;
+    };
+    // metric depth on a millimetre grid, or inverse depth on a grid of 0.008 per metre (a disparity step)
+    const bool inverse = GENERATE(false, true);
+    const double quantum = inverse ? 0.008 : 0.001;
+    INFO((inverse ? "inverse depth" : "depth") << " on a grid of " << quantum);
+    paper_pseudo_labeler labeler{inverse ? depth_kind::inverse_depth : depth_kind::depth};
+    const image<T> exact = vita::test::as_kind<T>(scene.depth, inverse), stepped = quantised<T>(scene.depth, inverse, quantum);
+    const auto smooth = labeler(exact.view(), mask.view());
+    const auto labels = labeler(stepped.view(), mask.view());
+    CHECK(labels.depth_quantum == Approx(quantum).epsilon(1e-4));  // the estimate finds the grid
+
+    const double floor_exact = over(smooth.slope, floor).mean();
+    const double floor_stepped = over(labels.slope, floor).mean();
+    CHECK(over(labels.slope, floor).count > 50000);
+    CHECK(floor_stepped < floor_exact + 0.02);  // near the unquantised scene's floor
+    CHECK(over(labels.slope, vertical).count > 10000);
+    CHECK(over(labels.slope, vertical).mean() > 0.5);  // the box's faces stay steep
+    const auto across = over(labels.slope, edge);
+    CHECK(across.count > 300);
+
+    paper_pseudo_labeler ratio_alone = labeler;  // the former default: every staircase step is a jump
+    ratio_alone.stencil.jump_quanta = 0;
+    const double floor_ratio_alone = over(ratio_alone(stepped.view(), mask.view()).slope, floor).mean();
+    CHECK(floor_ratio_alone > 0.05);
+    CHECK(floor_ratio_alone > 5 * floor_stepped);
+
+    paper_pseudo_labeler keep = labeler;  // the real edges are still found: no spikes next to the box
+    keep.stencil.at_edges = occlusion::keep;
+    CHECK(across.mean() < 0.3 * over(keep(stepped.view(), mask.view()).slope, edge).mean());
+
+    labeler.depth_quantum = quantum;  // declared instead of estimated: the same labels to rounding
+    const auto declared = labeler(stepped.view(), mask.view());
+    CHECK(declared.depth_quantum == quantum);
+    CHECK(over(declared.slope, floor).mean() == Approx(floor_stepped).margin(1e-4));
+}
+
+TEMPLATE_TEST_CASE("a pixel without a valid neighbour on one axis keeps its elevation risk, not its slope risk",
+                   "[geometry][pseudo_labels][invalid]", float, double)
+{
+    auto scene = vita::test::render(box_scene(0.5));
+    const bool inverse = GENERATE(false, true);
+    INFO((inverse ? "inverse depth" : "depth"));
+    const auto full = run<TestType>(scene, inverse);
+    // a box pixel whose row has box pixels on both sides, well above the ground
+    std::int64_t r = 0, c = 0;
+    for (std::int64_t i = 0; i < scene.depth.rows * scene.depth.cols && !r; ++i)
+        if (scene.interior(i / scene.depth.cols, i % scene.depth.cols, surface::box) &&
+            full.elevation.values[static_cast<std::size_t>(i)] > 0.2)
+            r = i / scene.depth.cols, c = i % scene.depth.cols;
+    REQUIRE(r > 0);
+    scene.depth(r - 1, c) = scene.depth(r + 1, c) = nan_v;  // no vertical neighbour
+    const auto labels = run<TestType>(scene, inverse);
+    CHECK(labels.valid(r, c) == 0);
+    CHECK(labels.slope(r, c) == 0);
+    CHECK(labels.elevation(r, c) == Approx(full.elevation(r, c)).epsilon(0.02));  // its own point's height
+    CHECK(labels.elevation(r - 1, c) == 0);                                       // invalid depth: nothing
+    CHECK(labels.valid(r, c + 1) == 1);
+}
+
 TEMPLATE_TEST_CASE("invalid depth is reported invalid and poisons no neighbour, median or plane",
                    "[geometry][pseudo_labels][invalid]", float, double)
 {
@@ -516,7 +656,8 @@ void check_against_reference(Labeler labeler, const image<T>& input, const image
                         const auto labels = labeler(input.view(), mask.view());
                         // the reference's points do not depend on the plane: build it once to get them
                         const reference_labels<T, decltype(labeler.projection)> points(
-                            input, kind, labeler.projection, scale, labeler.stencil, labels.plane, labeler.beta);
+                            input, kind, labeler.projection, scale, labeler.stencil, labels.plane, labeler.beta,
+                            labeler.depth_quantum);
                         const ground_plane ground = plane(points, labels);
                         check_same_plane<T>(labels.plane, ground);
                         const double tolerance = level == vita::isa::level::baseline ? 0.0
@@ -524,7 +665,8 @@ void check_against_reference(Labeler labeler, const image<T>& input, const image
                                                                                     : 1e-12;
                         check_equal(labels,
                                     reference_labels<T, decltype(labeler.projection)>(
-                                        input, kind, labeler.projection, scale, labeler.stencil, ground, labeler.beta),
+                                        input, kind, labeler.projection, scale, labeler.stencil, ground, labeler.beta,
+                                        labeler.depth_quantum),
                                     tolerance);
                     }
 }
@@ -556,6 +698,15 @@ TEMPLATE_TEST_CASE("the labels equal a scalar reference of the steps on a scene 
                                        [&](std::size_t i) { return ground.values[i] != 0; });
             });
         }
+    }
+    SECTION("a declared depth quantum large enough to hide some edges")
+    {
+        paper_pseudo_labeler labeler;
+        labeler.depth_quantum = 0.05;
+        check_against_reference<T>(labeler, depth, ground, [&](const auto& ref, const auto&) {
+            return reference_plane(ref, labeler.projection, least_squares{},
+                                   [&](std::size_t i) { return ground.values[i] != 0; });
+        });
     }
     SECTION("pinhole points, least squares")
     {
@@ -748,6 +899,13 @@ TEST_CASE("bad depth, shapes and parameters are rejected with the argument named
     paper_pseudo_labeler bad_beta;
     bad_beta.beta = 0;
     CHECK_THROWS_WITH(bad_beta(depth.view(), mask.view()), Catch::Matchers::Contains("argument 'beta'"));
+    paper_pseudo_labeler bad_quantum;
+    bad_quantum.depth_quantum = -0.001;
+    CHECK_THROWS_WITH(bad_quantum(depth.view(), mask.view()),
+                      Catch::Matchers::Contains("argument 'depth_quantum' must be finite and >= 0"));
+    bad_quantum.depth_quantum = std::nullopt;
+    bad_quantum.stencil.jump_quanta = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_WITH(bad_quantum(depth.view(), mask.view()), Catch::Matchers::Contains("argument 'jump_quanta'"));
     metric_pseudo_labeler no_intrinsics;
     CHECK_THROWS_WITH(no_intrinsics(depth.view(), mask.view()), Catch::Matchers::Contains("argument 'fx'"));
 }

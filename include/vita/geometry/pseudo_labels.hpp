@@ -12,13 +12,16 @@
 ///  3. points \f$\mathbf x_{uv}\f$ by the `Projection` policy (`pseudo_3d` (u', v', d') by default);
 ///  4. ground plane \f$(\mathbf n_{\text{gnd}}, b)\f$ by the `PlaneFit` policy over valid pixels
 ///     that the mask marks traversable (value > 0.5), oriented so that the camera side is "above";
-///  5. per pixel: the normal by `central_differences`, then
+///  5. per pixel: the normal by `central_differences` (its occlusion-edge test with a noise floor
+///     of `jump_quanta` quanta of the depth, `depth_quantum`), then
 ///     \f[ g^{\text{slope}} = \operatorname{clamp}\big((1 - |\mathbf n\cdot\mathbf n_{\text{gnd}}|)\,d/\tilde D,\,0,\,1\big),\qquad
 ///         g^{\text{elev}} = 1 - e^{-\beta\,(\mathbf x\cdot\mathbf n_{\text{gnd}} - b)^+}. \f]
 ///
-/// Outputs are 0 and `valid` is 0 wherever the depth is invalid or the stencil gives no normal.
-/// An invalid pixel never enters a neighbour's normal (the stencil goes one-sided around it), the
-/// median or the plane fit.
+/// All outputs are 0 where the depth is invalid. Where the depth is valid but the stencil gives no
+/// normal (no valid neighbour along an axis, or a rule that reports the pixel invalid) the slope
+/// risk and `valid` are 0 and the elevation risk is kept: it needs only the pixel's own point.
+/// `valid` thus marks the pixels where both labels are defined. An invalid pixel never enters a
+/// neighbour's normal (the stencil goes one-sided around it), the median or the plane fit.
 ///
 /// Errors: `vita::shape_error` for a depth map that is not (H, W) with H, W > 0 or a mask of another
 /// shape; `vita::argument_error` when no pixel has valid depth, when the traversable valid pixels
@@ -31,6 +34,7 @@
 /// @endcode
 /// Citation: the ViTA paper (this repository's shared/paper/ViTA.tex), Sec. III-E.
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -72,12 +76,13 @@ template <class Array>
 struct pseudo_labels_result
 {
     Array slope;      ///< g_slope in [0, 1]; 0 where invalid
-    Array elevation;  ///< g_elev in [0, 1); 0 where invalid
-    Array valid;      ///< 1 where the labels are defined, else 0
+    Array elevation;  ///< g_elev in [0, 1); 0 where the depth is invalid (defined where `valid` is 0 but the depth is valid)
+    Array valid;      ///< 1 where both labels are defined, else 0
     ground_plane plane;            ///< the fitted, oriented ground plane, in the projection's frame
     double median_inverse_depth;   ///< D̃: the lower median of the inverse depth before normalisation
     std::int64_t valid_pixels;     ///< number of pixels with valid == 1
     bool used_fallback;            ///< whether the plane came from the `fallback` region
+    double depth_quantum;          ///< the quantum of the input the noise floor used (declared or estimated), in its units
 };
 
 namespace detail {
@@ -104,6 +109,42 @@ std::int64_t inverse_depth_pass(const T* values, T* inverse, std::int64_t n, dep
         valid = count;
     });
     return valid;
+}
+
+/// The automatic `depth_quantum` of `n` stored values: the smallest non-zero |difference| between
+/// consecutive values (in memory order, so along rows) that are both finite and > 0, or 0 when
+/// no two differ. On a map stored on a grid of step q every difference is a multiple of q, and a
+/// smooth surface somewhere steps by exactly one; on continuous data it is tiny, and so is the
+/// noise floor. One pass in the CPU's widest instruction set, 16 partial minima.
+template <class T>
+T smallest_step(const T* values, std::int64_t n)
+{
+    constexpr std::int64_t lanes = 16;
+    T smallest = std::numeric_limits<T>::infinity();
+    isa::run([&]() VITA_INLINE_LAMBDA {
+        const T* __restrict v = values;
+        T best[lanes];
+        for (std::int64_t k = 0; k < lanes; ++k)
+            best[k] = std::numeric_limits<T>::infinity();
+        const auto step = [](T a, T b) VITA_INLINE_LAMBDA {
+            const T s = std::abs(b - a);
+            const bool ok = is_finite(a) & is_finite(b) & (a > T(0)) & (b > T(0)) & (s > T(0));
+            return blend(ok, s, std::numeric_limits<T>::infinity());
+        };
+        std::int64_t i = 1;
+        for (; i + lanes <= n; i += lanes)
+            for (std::int64_t k = 0; k < lanes; ++k) {
+                const T s = step(v[i + k - 1], v[i + k]);
+                best[k] = blend(s < best[k], s, best[k]);
+            }
+        for (; i < n; ++i) {
+            const T s = step(v[i - 1], v[i]);
+            best[0] = blend(s < best[0], s, best[0]);
+        }
+        for (std::int64_t k = 0; k < lanes; ++k)
+            smallest = blend(best[k] < smallest, best[k], smallest);
+    });
+    return is_finite(smallest) ? smallest : T(0);
 }
 
 /// Steps 1–3 of `pseudo_labeler` on one image, in T: each pixel's point (x, y, z) and normalised
@@ -137,7 +178,7 @@ struct label_kernel
     T* slope;
     T* elevation;
     T* valid;
-    central_differences::bound<T> tangent;
+    central_differences::bound<T> tangent;  ///< bound to the quantum of `in->d`
     basic_vec3<T> ground_normal;
     T offset, beta, depth_ratio;
 
@@ -209,14 +250,16 @@ private:
         for (std::int64_t i = begin; i < end; i += stride) {
             const basic_vec3<T> p0{x[i], y[i], z[i]};
             const std::int64_t l = i + left, r = i + right, u = i + up, n = i + down;
-            const basic_vec3<T> tu = stencil(p0, {x[l], y[l], z[l]}, has.left & (d[l] > 0), {x[r], y[r], z[r]},
-                                             has.right & (d[r] > 0));
-            const basic_vec3<T> tv = stencil(p0, {x[u], y[u], z[u]}, has.up & (d[u] > 0), {x[n], y[n], z[n]},
-                                             has.down & (d[n] > 0));
+            const T d0 = d[i];
+            const basic_vec3<T> tu = stencil(p0, d0, {x[l], y[l], z[l]}, d[l], has.left & (d[l] > 0), {x[r], y[r], z[r]},
+                                             d[r], has.right & (d[r] > 0));
+            const basic_vec3<T> tv = stencil(p0, d0, {x[u], y[u], z[u]}, d[u], has.up & (d[u] > 0), {x[n], y[n], z[n]},
+                                             d[n], has.down & (d[n] > 0));
             const basic_vec3<T> normal = cross(tu, tv);  // zero where the stencil gave no tangent
-            const bool ok = (d[i] > 0) & (squared_norm(normal) > T(0));
-            out_slope[i] = blend(ok, slope_risk(normal, g, d[i] * ratio), T(0));
-            out_elevation[i] = blend(ok, elevation_risk(dot(p0, g) - b, k), T(0));
+            const bool point = d0 > 0;                   // the elevation needs only the pixel's own point
+            const bool ok = point & (squared_norm(normal) > T(0));
+            out_slope[i] = blend(ok, slope_risk(normal, g, d0 * ratio), T(0));
+            out_elevation[i] = blend(point, elevation_risk(dot(p0, g) - b, k), T(0));
             out_valid[i] = blend(ok, T(1), T(0));
         }
     }
@@ -235,7 +278,14 @@ private:
 /// - `plane_fit`: `least_squares` (paper) or `irls` (robust to mislabelled pixels).
 /// - `scale`: `scale_rule::median` (default) or `none`.
 /// - `stencil`: border and occlusion-edge rules, default one-sided at both (no slope spikes
-///   along obstacle outlines, labels up to the image border).
+///   along obstacle outlines, labels up to the image border), `edge_ratio` 2, `jump_quanta` 2.
+/// - `depth_quantum`: the grid step of the stored map, in its units (metres for metric depth on a
+///   millimetre grid: 0.001); an occlusion edge must bend the inverse depth by more than
+///   `stencil.jump_quanta` of its quanta (<vita/geometry/normals.hpp>). Default: estimated per
+///   image as the smallest non-zero difference between neighbouring values (`detail::smallest_step`),
+///   which is the grid step on quantised maps and negligible on continuous ones. 0: the ratio test
+///   alone. Declare it where the estimate cannot see the grid (a map whose holes were filled with
+///   continuous values), or set it to the noise where the sensor's noise exceeds its grid.
 /// - `beta`: > 0, default 3 (paper).
 /// - `fallback`: default none, i.e. an empty or degenerate traversable mask throws; set a
 ///   `prior_region` to fit the ground to the bottom-centre block instead (`used_fallback` says so).
@@ -252,6 +302,7 @@ struct pseudo_labeler
     PlaneFit plane_fit{};
     scale_rule scale = scale_rule::median;
     central_differences stencil{};
+    std::optional<double> depth_quantum{};
     double beta = 3.0;
     std::optional<prior_region> fallback{};
 
@@ -270,14 +321,17 @@ struct pseudo_labeler
         check_same_shape({traversable.rows, traversable.cols}, "traversable", shape, "depth");
         check_arg(depth.cols <= std::numeric_limits<std::int32_t>::max(), "depth", "has 2^31 or more columns");
         check_greater(beta, 0.0, "beta");
-        const auto tangent = stencil.template bind<T>();  // checks edge_ratio
+        stencil.template bind<T>();  // checks edge_ratio and jump_quanta; bound to the quantum in `label`
+        if (depth_quantum)
+            check_arg(std::isfinite(*depth_quantum) && *depth_quantum >= 0, "depth_quantum", "must be finite and >= 0");
         if (fallback)
             fallback->check();
         const auto point = projection.bind(depth.rows, depth.cols);  // checks the projection's parameters
 
         const detail::point_image<T> points = project(point, depth, traversable);  // steps 1–3
         const auto [ground, used_fallback] = fit_ground(points);                   // step 4
-        return label(tangent, points, ground, used_fallback);                      // step 5
+        const double quantum = depth_quantum ? *depth_quantum : static_cast<double>(detail::smallest_step(depth.data, depth.rows * depth.cols));
+        return label(stencil.template bind<T>(quantum_of_d(quantum, points)), points, ground, used_fallback, quantum);  // step 5
     }
 
     /// Backend-generic entry: `depth` (H, W) and `traversable` (H, W) values of any backend
@@ -309,7 +363,8 @@ struct pseudo_labeler
                                            host.plane,
                                            host.median_inverse_depth,
                                            host.valid_pixels,
-                                           host.used_fallback};
+                                           host.used_fallback,
+                                           host.depth_quantum};
     }
 
 private:
@@ -412,15 +467,25 @@ private:
         return {projection.orient(*plane), true};
     }
 
+    /// The quantum of the normalised inverse depth d' = k·d of `p` for a stored map of grid step
+    /// `quantum` (k = 1/D̃ with `scale_rule::median`, else 1): depth z on a grid of step q gives
+    /// d = 1/z a step q·d² (to first order), i.e. q_{d'} = (q/k)·d'²; an inverse-depth map gives q_{d'} = k·q.
+    template <class T>
+    inverse_depth_quantum quantum_of_d(double quantum, const detail::point_image<T>& p) const
+    {
+        const double k = scale == scale_rule::median ? 1.0 / p.median_inverse_depth : 1.0;
+        return input == depth_kind::depth ? inverse_depth_quantum{quantum / k, 0.0} : inverse_depth_quantum{0.0, quantum * k};
+    }
+
     /// Step 5: the labels of every pixel by the bound stencil `tangent` and the oriented `ground`.
     template <class T>
     pseudo_labels_result<image<T>> label(const central_differences::bound<T>& tangent,
                                          const detail::point_image<T>& p, const ground_plane& ground,
-                                         bool used_fallback) const
+                                         bool used_fallback, double quantum) const
     {
         pseudo_labels_result<image<T>> out{image<T>(p.rows, p.cols), image<T>(p.rows, p.cols),
                                            image<T>(p.rows, p.cols), ground, p.median_inverse_depth, 0,
-                                           used_fallback};
+                                           used_fallback, quantum};
         const detail::label_kernel<T> kernel{&p,
                                              out.slope.values.data(),
                                              out.elevation.values.data(),
