@@ -39,8 +39,8 @@ struct pseudo_label_args
 {
     std::string depth_dir, labels_dir, images_dir, out_dir, class_map;
     std::string depth_kind, coordinates = "unit", plane_fit = "lsq", border = "one-sided", occlusion = "one-sided",
-                            scale = "median", format = "npy", shard = "0/1";
-    double depth_scale = 1.0, beta = 3.0, edge_ratio = 2.0;
+                            scale = "median", format = "npy", shard = "0/1", depth_quantum = "auto";
+    double depth_scale = 1.0, beta = 3.0, edge_ratio = 2.0, jump_quanta = 2.0;
     int irls_iterations = 10;
     std::vector<double> intrinsics, fallback;
     bool preview = false, overwrite = false;
@@ -114,6 +114,8 @@ void run_batch(const pseudo_label_args& a, Labeler labeler, const vita::cv::pseu
                                : a.occlusion == "invalid" ? geo::occlusion::invalid
                                                           : geo::occlusion::one_sided;
     labeler.stencil.edge_ratio = a.edge_ratio;
+    labeler.stencil.jump_quanta = a.jump_quanta;
+    labeler.depth_quantum = a.depth_quantum == "auto" ? std::nullopt : std::optional<double>(std::stod(a.depth_quantum));
     labeler.beta = a.beta;
     if (!a.fallback.empty())
         labeler.fallback = geo::prior_region{a.fallback[0], a.fallback[1]};
@@ -287,6 +289,23 @@ void add_pseudo_labels(CLI::App& parent)
         ->check(CLI::IsMember({"one-sided", "keep", "invalid"}));
     cmd->add_option("--edge-ratio", a.edge_ratio, "One-sided differences longer than this factor mark a depth jump")->capture_default_str()
         ->check(CLI::Range(1.0 + 1e-9, 1e9));
+    cmd->add_option("--depth-quantum", a.depth_quantum,
+                    "Grid step of the depth maps in their unit after --depth-scale (0.001 for metres on a millimetre grid), "
+                    "0 for none, or 'auto': the smallest non-zero step between neighbours of each map")->capture_default_str()
+        ->check(CLI::Validator(
+            [](std::string& v) {
+                std::size_t end = 0;
+                try {
+                    if (v == "auto" || (std::stod(v, &end) >= 0 && std::stod(v) < 1e300 && end == v.size()))
+                        return std::string();
+                } catch (const std::exception&) {
+                }
+                return "'" + v + "' is neither 'auto' nor a number >= 0";
+            },
+            "auto|Q>=0"));
+    cmd->add_option("--jump-quanta", a.jump_quanta,
+                    "A depth jump must also bend the inverse depth by more than this many depth quanta (0: --edge-ratio alone)")
+        ->capture_default_str()->check(CLI::Range(0.0, 1e9));
     cmd->add_option("--beta", a.beta, "Elevation sensitivity beta of g = 1 - exp(-beta h) (paper: 3)")->capture_default_str()
         ->check(CLI::PositiveNumber);
     cmd->add_option("--fallback-prior", a.fallback,

@@ -97,6 +97,14 @@ TEST_CASE("pseudo_label_cache computes paper_pseudo_labeler's values, reuses the
     CHECK_THROWS_WITH(other.ensure(*train, 1), Contains("setting 'labeler/beta' = 3.0 but 2.0 is asked for"));
     CHECK_THROWS_WITH(pseudo_label_cache(dir, vita::geometry::robust_pseudo_labeler{}).ensure(*train, 1),
                       Contains("labeler/plane_fit/kind"));
+    vita::geometry::paper_pseudo_labeler millimetres;  // the noise floor of occlusion edges is a setting too
+    millimetres.depth_quantum = 0.001;
+    CHECK_THROWS_WITH(pseudo_label_cache(dir, millimetres).ensure(*train, 1),
+                      Contains("setting 'labeler/depth_quantum' = \"auto\" but 0.001 is asked for"));
+    vita::geometry::paper_pseudo_labeler fewer_quanta;
+    fewer_quanta.stencil.jump_quanta = 1.0;
+    CHECK_THROWS_WITH(pseudo_label_cache(dir, fewer_quanta).ensure(*train, 1),
+                      Contains("setting 'labeler/jump_quanta' = 2.0 but 1.0 is asked for"));
     CHECK_THROWS_WITH(cache.check_settings(vita::geometry::depth_kind::depth), Contains("'depth_kind' = \"inverse_depth\""));
     CHECK_THROWS_WITH(with_pseudo_labels(open_synth_split(root, "train"), other), Contains("labeler/beta"));
 

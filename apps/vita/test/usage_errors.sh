@@ -36,6 +36,8 @@ expect 2 "vita: error: The following argument was not expected: --bogus (see 'vi
 expect 2 "vita: error: Could not convert: --scenes = many (see 'vita synth --help')" \
     -- "$vita" synth --out "$work/s" --scenes many
 expect 2 "vita: error: --depth is required (see 'vita pseudo-labels --help')" -- "$vita" pseudo-labels
+expect 2 "vita: error: --depth-quantum: '-1' is neither 'auto' nor a number >= 0 (see 'vita pseudo-labels --help')" \
+    -- "$vita" pseudo-labels --depth "$work" --labels "$work" --out "$work/pl" --depth-kind depth --depth-quantum -1
 expect 2 "vita: error: A subcommand is required (see 'vita data --help')" -- "$vita" data
 expect 2 "vita: error: --dataset is required (see 'vita data check --help')" -- "$vita" data check --root "$work"
 expect 1 "does not exist" -- "$vita" data check --dataset cityscapes --root "$work" --split val

@@ -113,6 +113,8 @@ public:
                       {"border", detail::name_of(l.stencil.at_border)},
                       {"occlusion", detail::name_of(l.stencil.at_edges)},
                       {"edge_ratio", l.stencil.edge_ratio},
+                      {"jump_quanta", l.stencil.jump_quanta},
+                      {"depth_quantum", l.depth_quantum ? nlohmann::json(*l.depth_quantum) : nlohmann::json("auto")},
                       {"beta", l.beta},
                       {"fallback", l.fallback ? nlohmann::json{{"height", l.fallback->height}, {"width", l.fallback->width}}
                                               : nlohmann::json(nullptr)}}},
