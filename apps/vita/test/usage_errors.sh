@@ -52,6 +52,8 @@ expect 2 "--shard: i/n needs 0 <= i < n, got '4/4'" -- "${pl[@]}" --shard 4/4
 expect 2 "--fallback-prior: height and width must lie in (0, 1], got 1.500000" -- "${pl[@]}" --fallback-prior 0.25,1.5
 expect 2 "--intrinsics: fx and fy must be > 0 and all four finite" -- "${pl[@]}" --intrinsics 0,100,32,24
 expect 2 "--intrinsics: At least 4 required but received 3" -- "${pl[@]}" --intrinsics 1,2,3
+expect 2 "vita: error: --depth-quantum: '-1' is neither 'auto' nor a number >= 0 (see 'vita pseudo-labels --help')" \
+    -- "${pl[@]}" --depth-quantum -1
 expect 2 "vita: error: A subcommand is required (see 'vita data --help')" -- "$vita" data
 expect 2 "vita: error: --dataset is required (see 'vita data check --help')" -- "$vita" data check --root "$work"
 expect 1 "does not exist" -- "$vita" data check --dataset cityscapes --root "$work" --split val
