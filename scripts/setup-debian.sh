@@ -11,6 +11,7 @@ packages=(
   libtorch-dev libopenblas0-pthread        # LibTorch calls the system BLAS: OpenBLAS, not the reference BLAS
   libgloo-dev                              # headers of the Gloo that LibTorch links: c10d's ProcessGroupGloo (vita/nn/distributed)
   python3-torch python3-numpy              # optional reference rows in bench/ and fixture cross-checks
+  clang libfuzzer-14-dev                   # the fuzz targets of fuzz/ (scripts/fuzz.sh; test.sh's fuzz configuration)
 )
 if [[ "${VITA_WITH_TORCH:-AUTO}" == "OFF" ]]; then
   packages=("${packages[@]/libtorch-dev/}")

@@ -4,7 +4,10 @@
 #   1. build/release   Release, LibTorch backend and model when LibTorch is installed (AUTO)
 #   2. build/sanitize  Debug + AddressSanitizer/UndefinedBehaviorSanitizer, VITA_WITH_TORCH=OFF: the
 #                      core tests and examples (header, package and compile-fail checks run in 1)
-# Environment: VITA_TEST_CONFIGS="release sanitize" (the default) selects the configurations,
+#   3. build/fuzz      the libFuzzer targets of fuzz/ (clang), each run for VITA_FUZZ_SMOKE_S seconds
+#                      (default 10) on its seed corpus: scripts/fuzz.sh --smoke; skipped, with a
+#                      message, where clang or libFuzzer is missing
+# Environment: VITA_TEST_CONFIGS="release sanitize fuzz" (the default) selects the configurations,
 #              VITA_JOBS (default: nproc) the build parallelism.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -24,7 +27,7 @@ report() {
 trap report EXIT
 phase "set-up (apt)" bash "$root/scripts/setup-debian.sh"
 jobs=${VITA_JOBS:-$(nproc)}
-configs=${VITA_TEST_CONFIGS:-release sanitize}
+configs=${VITA_TEST_CONFIGS:-release sanitize fuzz}
 launcher=()
 if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
@@ -33,11 +36,16 @@ if command -v ccache >/dev/null; then
 fi
 
 for config in $configs; do
+  if [[ $config == fuzz ]]; then
+    echo "=== vita tests: fuzz"
+    phase "fuzz: build + smoke" env VITA_FUZZ_JOBS="$jobs" bash "$root/scripts/fuzz.sh" --smoke --time "${VITA_FUZZ_SMOKE_S:-10}"
+    continue
+  fi
   case $config in
     release)  args=(-DCMAKE_BUILD_TYPE=Release -DVITA_WITH_TORCH=AUTO) ;;
     sanitize) args=(-DCMAKE_BUILD_TYPE=Debug -DVITA_SANITIZE=ON -DVITA_WITH_TORCH=OFF -DVITA_BUILD_BENCH=OFF
                    -DVITA_BUILD_CHECKS=OFF -DVITA_BUILD_APPS=OFF) ;;
-    *) echo "unknown configuration '$config' (release, sanitize)" >&2; exit 2 ;;
+    *) echo "unknown configuration '$config' (release, sanitize, fuzz)" >&2; exit 2 ;;
   esac
   echo "=== vita tests: $config"
   phase "$config: configure" cmake -S "$root" -B "$root/build/$config" -G Ninja "${launcher[@]}" "${args[@]}"

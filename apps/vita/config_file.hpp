@@ -26,14 +26,29 @@ namespace vita::app {
 using key_values = std::vector<std::pair<std::string, std::string>>;
 
 #ifdef VITA_APP_WITH_YAML
-/// The YAML document as flat key/value pairs (maps joined with '.', list items by index).
-inline void flatten_yaml(const YAML::Node& node, const std::string& prefix, const std::string& path, key_values& out)
+/// The most YAML nodes a config file may hold once its aliases are expanded: a configuration has
+/// about a hundred, and aliases of aliases (`b: [*a, *a]`, `c: [*b, *b]`, ...) double the count at
+/// each level, so a 600-byte file could otherwise name 2^24 values.
+inline constexpr std::size_t max_config_nodes = 100000;
+
+/// The YAML document as flat key/value pairs (maps joined with '.', list items by index). Throws
+/// `argument_error` naming the file for a key that is not a plain scalar (YAML's `? [a, b]`) and
+/// for more than `max_config_nodes` nodes (`nodes` counts them).
+inline void flatten_yaml(const YAML::Node& node, const std::string& prefix, const std::string& path, key_values& out,
+                         std::size_t& nodes)
 {
+    if (++nodes > max_config_nodes)
+        throw argument_error("config '" + path + "' holds more than " + std::to_string(max_config_nodes) +
+                             " values once its YAML aliases are expanded; a configuration has about a hundred");
     if (node.IsMap()) {
-        for (const auto& item : node)
-            flatten_yaml(item.second,
-                         prefix.empty() ? item.first.as<std::string>() : prefix + "." + item.first.as<std::string>(),
-                         path, out);
+        for (const auto& item : node) {
+            if (!item.first.IsScalar())
+                throw argument_error("config '" + path + "': a key" + (prefix.empty() ? "" : " under '" + prefix + "'") +
+                                     " is a YAML " + (item.first.IsSequence() ? "list" : "map or null") +
+                                     ", not a name");
+            const auto key = item.first.as<std::string>();
+            flatten_yaml(item.second, prefix.empty() ? key : prefix + "." + key, path, out, nodes);
+        }
     } else if (node.IsSequence()) {
         const bool scalars = std::all_of(node.begin(), node.end(), [](const YAML::Node& n) { return n.IsScalar(); });
         if (scalars && node.size() > 0) {  // [1, 1, 2, 1] → "1,1,2,1"
@@ -44,7 +59,7 @@ inline void flatten_yaml(const YAML::Node& node, const std::string& prefix, cons
             return;
         }
         for (std::size_t i = 0; i < node.size(); ++i)
-            flatten_yaml(node[i], prefix + "." + std::to_string(i), path, out);
+            flatten_yaml(node[i], prefix + "." + std::to_string(i), path, out, nodes);
     } else if (node.IsScalar()) {
         out.emplace_back(prefix, node.as<std::string>());
     } else {
@@ -70,7 +85,8 @@ inline key_values config_layer(const std::string& name_or_path)
     if (!root.IsMap())
         throw argument_error("config '" + name_or_path + "' must be a YAML map of configuration keys");
     key_values kv;
-    flatten_yaml(root, "", name_or_path, kv);
+    std::size_t nodes = 0;
+    flatten_yaml(root, "", name_or_path, kv, nodes);
     return kv;
 #else
     throw argument_error("config '" + name_or_path + "' is a file, but this vita was built without yaml-cpp; "

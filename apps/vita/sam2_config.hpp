@@ -88,11 +88,14 @@ public:
             fail("is missing or not a mapping");
         if (target) {
             const auto t = node_["_target_"];
-            if (!t || t.as<std::string>() != target)
-                fail("has _target_ '" + (t ? t.as<std::string>() : std::string()) + "', expected '" + target + "'");
+            const auto name = t && t.IsScalar() ? t.as<std::string>() : std::string();
+            if (name != target)
+                fail("has _target_ '" + name + "', expected '" + target + "'");
             known.insert("_target_");
         }
         for (const auto& kv : node_) {
+            if (!kv.first.IsScalar())
+                fail("has a key that is not a name (a YAML list or map)");
             const auto key = kv.first.as<std::string>();
             if (!known.count(key))
                 fail("has the unknown key '" + key + "'");
@@ -142,6 +145,8 @@ inline sam2::Sam2ImageModelOptions sam2_options_from_yaml(const std::string& pat
     } catch (const YAML::Exception& e) {
         throw io_error("cannot read SAM2 config '" + path + "': " + e.what());
     }
+    if (!root.IsMap())  // root["model"] of a scalar or list throws YAML::BadSubscript
+        throw argument_error("SAM2 config '" + path + "' is not a YAML map (it needs a 'model' mapping)");
     const detail::yaml_part model(root["model"], "model", path, "sam2.modeling.sam2_base.SAM2Base",
                                   {"image_encoder", "memory_attention", "memory_encoder", "num_maskmem",
                                    "image_size", "backbone_stride", "sigmoid_scale_for_mem_enc",

@@ -4,12 +4,16 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include <vita/data/dataset.hpp>
 #include <vita/data/folder.hpp>
+#include <vita/data/read.hpp>
 #include <vita/data/synth_split.hpp>
 
 #include "fixtures.hpp"
+#include "support/png.hpp"
 
 namespace fs = std::filesystem;
 using namespace vita::data;
@@ -188,3 +192,18 @@ TEST_CASE("Broken trees fail up front with an error naming the file", "[dataset]
     }
 }
 #endif
+
+// Inputs of the fuzzing campaign (docs/fuzzing.md, "Findings"): see tests/geometry/test_pseudo_label_files.cpp.
+TEST_CASE("read_rgb, read_raw_label and read_depth refuse a PNG that declares more pixels than it holds",
+          "[dataset][read][errors]")
+{
+    const auto path = (std::filesystem::temp_directory_path() / "vita_test_readers_big.png").string();
+    std::ofstream(path, std::ios::binary) << vita::test::png_declaring(30000, 30000, 16, 0, std::string(10, '\0'));
+    CHECK_THROWS_MATCHES(vita::data::read_raw_label(path), vita::argument_error,
+                         Catch::Matchers::Message("vita: cannot decode label '" + path + "': its header declares 30000 "
+                                                  "x 30000 pixels (1800030000 bytes of image data) but a PNG of 67 "
+                                                  "bytes holds at most 1032 times its size"));
+    CHECK_THROWS_AS(vita::data::read_rgb(path), vita::argument_error);
+    CHECK_THROWS_WITH(vita::data::read_depth(path, 0.001), Catch::Matchers::Contains("cannot decode depth map '" + path));
+    std::filesystem::remove(path);
+}

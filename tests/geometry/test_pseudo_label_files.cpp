@@ -19,6 +19,7 @@
 
 #include "scene.hpp"
 #include "support/errors.hpp"
+#include "support/png.hpp"
 
 using namespace vita::geometry;
 namespace fs = std::filesystem;
@@ -137,3 +138,36 @@ TEST_CASE("label_files writes the labeler's results and the tool's resume test s
     CHECK(vita::test::throws_exactly<vita::corrupt_file_error>([&] { vita::cv::label_files(labeler, job, options); }));
 }
 #endif
+
+// Inputs of the fuzzing campaign (docs/fuzzing.md, "Findings"): OpenCV allocates the image its header declares
+// before it decodes a byte, and throws cv::Exception past its own pixel limit.
+TEST_CASE("an image whose header declares more pixels than its bytes hold is refused before decoding",
+          "[geometry][cv][io][errors]")
+{
+    const auto dir = fresh_dir("oversized_png");
+    const auto path = (dir / "big.png").string();
+    const auto write = [&](const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; };
+    // 30000 x 30000 grey pixels in a 67-byte file: OpenCV allocated 900 MB before failing.
+    write(vita::test::png_declaring(30000, 30000, 8, 0, std::string(10, '\0')));
+    CHECK_THROWS_MATCHES(vita::cv::read_image<std::uint8_t>(path), vita::io_error,
+                         Catch::Matchers::Message("vita: cannot read image '" + path + "': its header declares 30000 x "
+                                                  "30000 pixels (900030000 bytes of image data) but a PNG of 67 bytes "
+                                                  "holds at most 1032 times its size"));
+    CHECK_THROWS_AS(vita::cv::read_traversable(path, std::nullopt), vita::io_error);
+    CHECK_THROWS_WITH(vita::cv::read_depth(path, 0.001), Catch::Matchers::Contains("its header declares 30000 x 30000"));
+    CHECK_THROWS_AS(vita::cv::read_image<std::uint16_t>(path), vita::io_error);
+    CHECK_THROWS_WITH(vita::cv::read_image<std::uint16_t>(path), Catch::Matchers::Contains("holds at most 1032 times its size"));
+    // Just over OpenCV's 2^30-pixel limit in a file large enough to hold it (1 MB): cv::imread
+    // threw cv::Exception, which is not a vita error.
+    write(vita::test::png_declaring(32768, 32769, 8, 0, std::string(1100000, '\0')));
+    CHECK_THROWS_AS(vita::cv::read_image<std::uint8_t>(path), vita::io_error);
+    CHECK_THROWS_WITH(vita::cv::read_image<std::uint8_t>(path),
+                      Catch::Matchers::Contains("cannot read image '" + path + "'") &&
+                          Catch::Matchers::Contains("CV_IO_MAX_IMAGE_PIXELS"));
+    CHECK_THROWS_AS(vita::cv::read_traversable(path, std::nullopt), vita::io_error);
+    // A PNG whose size its bytes can hold is decoded as before.
+    const ::cv::Mat grey(300, 200, CV_8UC1, ::cv::Scalar(7));
+    REQUIRE(::cv::imwrite(path, grey));
+    CHECK(vita::cv::read_image<std::uint8_t>(path).extent.rows == 300);
+    fs::remove_all(dir);
+}

@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -160,4 +162,49 @@ TEST_CASE("sha256_file hashes a file's bytes and names a file it cannot read", "
     CHECK_THROWS_WITH(vita::io::sha256_file(path), Catch::Matchers::Contains("sha256.bin") &&
                                                      Catch::Matchers::Contains("cannot open"));
     CHECK_THROWS_WITH(vita::io::sha256_file(std::filesystem::temp_directory_path()), Catch::Matchers::Contains("cannot open"));
+}
+
+// Inputs of the fuzzing campaign (docs/fuzzing.md, "Findings"): each the smallest of its kind.
+TEST_CASE("a declared shape is checked against the bytes the .npy file holds before allocating", "[io][npy][errors]")
+{
+    const std::string path = temp_path("huge.npy");
+    const auto rejects = [&](const std::string& bytes, const std::string& reason) {
+        write_bytes(path, bytes);
+        CHECK_THROWS_AS(vita::io::read_npy<float>(path), vita::io_error);
+        CHECK_THROWS_WITH(vita::io::read_npy<float>(path), Catch::Matchers::Contains(path) && Catch::Matchers::Contains(reason));
+    };
+    // 2^40 float32 elements (4 TiB) declared in a 100-byte file: refused, nothing allocated.
+    rejects(npy_bytes("{'descr': '<f4', 'fortran_order': False, 'shape': (1048576, 1048576), }", std::string(36, '\0')),
+            "is truncated: expected 1099511627776 elements of shape (1048576, 1048576) (4 bytes each) but it holds 36 "
+            "bytes of data");
+    // A shape whose product overflows 64 bits (2^65) once read as 0 elements.
+    rejects(npy_bytes("{'descr': '|u1', 'fortran_order': False, 'shape': (4294967296, 4294967296, 2), }", ""),
+            "declares shape (4294967296, 4294967296, 2), more elements than 64 bits count");
+    std::string ones;
+    for (int i = 0; i < 33; ++i)
+        ones += "1,";
+    rejects(npy_bytes("{'descr': '|u1', 'fortran_order': False, 'shape': (" + ones + "), }", std::string(1, '\0')),
+            "more than 32 dimensions");
+    std::remove(path.c_str());
+}
+
+TEST_CASE("a float .npy value that an integer type cannot hold is refused, not converted", "[io][npy][errors]")
+{
+    const std::string path = temp_path("float_as_int.npy");
+    const auto f8 = [](double v) {
+        std::string bytes(8, '\0');
+        std::memcpy(bytes.data(), &v, 8);
+        return bytes;
+    };
+    const std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (2,), }";
+    write_bytes(path, npy_bytes(header, f8(1.0) + f8(1e300)));
+    CHECK_THROWS_AS(vita::io::read_npy<std::int64_t>(path), vita::io_error);
+    CHECK_THROWS_WITH(vita::io::read_npy<std::int64_t>(path),
+                      Catch::Matchers::Contains(path) && Catch::Matchers::Contains("at element 1, which an integer array"));
+    CHECK(vita::io::read_npy<double>(path).values[1] == 1e300);
+    write_bytes(path, npy_bytes(header, f8(255.0) + f8(256.0)));
+    CHECK_THROWS_WITH(vita::io::read_npy<std::uint8_t>(path), Catch::Matchers::Contains("at element 1"));
+    write_bytes(path, npy_bytes(header, f8(-1.0) + f8(std::nan(""))));
+    CHECK_THROWS_WITH(vita::io::read_npy<std::int32_t>(path), Catch::Matchers::Contains("the value nan at element 1"));
+    std::remove(path.c_str());
 }

@@ -312,3 +312,72 @@ TEST_CASE("the unpickler rejects code, unknown opcodes, bad structure and trunca
     REQUIRE(outer.size() == 2);
     CHECK(&outer[0].as_list() == &outer[1].as_list());  // one Python object, referred to twice
 }
+
+// Inputs of the fuzzing campaign (docs/fuzzing.md, "Findings"), each run by fuzz/fuzz_unpickler.
+TEST_CASE("the unpickler refuses recursive objects, too deep nesting and overflowing tensor views", "[nn][checkpoint]")
+{
+    // A list appended to itself (`l = []; l.append(l)`, as pickle writes it: EMPTY_LIST BINPUT 0
+    // BINGET 0 APPEND) was a reference cycle that leaked; DUP reaches the same.
+    CHECK_THROWS_MATCHES(unpickle_bytes(std::string("\x80\x02]q\x00h\x00" "a.", 8)), vita::io_error,
+                         Catch::Matchers::Message("vita: unsupported pickle: APPEND modifies a list after a second "
+                                                  "reference to it was taken (a recursive object, which vita does not "
+                                                  "read) at offset 7 in 'test bytes'"));
+    CHECK_THROWS_WITH(unpickle_bytes("\x80\x02}2K\x01s."), Contains("SETITEM modifies a dict after a second reference"));
+    CHECK_THROWS_WITH(unpickle_bytes("\x80\x02]2\x85" "a."), Contains("APPEND modifies a list after a second reference"));
+    // A shared reference to a finished list still loads (the test above of BINGET in APPENDS).
+    const auto pair = unpickle_bytes(std::string("\x80\x02(]q\x00h\x00t.", 10));  // (l, l)
+    REQUIRE(pair.as_tuple().size() == 2);
+    CHECK(&pair.as_tuple()[0].as_list() == &pair.as_tuple()[1].as_list());
+
+    // 300000 nested lists (600 KB) overflowed the stack when the result was destroyed.
+    const auto nested = [](std::size_t depth) {
+        return "\x80\x02" + std::string(depth, ']') + std::string(depth - 1, 'a') + ".";
+    };
+    CHECK(unpickle_bytes(nested(ck::max_pickle_depth)).is(ck::value::kind::list));
+    CHECK_THROWS_WITH(unpickle_bytes(nested(300000)), Contains("containers nested deeper than 1000 levels"));
+    CHECK_THROWS_WITH(unpickle_bytes("\x80\x02" + std::string(1001, ')') + std::string(1000, '\x85') + "."),
+                      Contains("containers nested deeper than 1000 levels"));
+
+    // A view of 2^62 + 1 elements of stride 4 reaches element 2^64 = 0 (mod 2^64) of a storage of 4:
+    // the signed overflow wrapped around into the storage and the view was accepted.
+    // _rebuild_tensor_v2(storage of 4 floats, 0, (2^62 + 1,), (4,), False, OrderedDict())
+    const ck::storage_loader four = [](const std::string&, torch::Dtype dtype, std::int64_t numel) {
+        return torch::zeros({numel}, torch::TensorOptions().dtype(dtype));
+    };
+    using namespace std::string_literals;  // the pickle holds NUL bytes
+    const auto big = "\x8a\x08\x01\x00\x00\x00\x00\x00\x00\x40"s;  // LONG1 2^62 + 1
+    const auto pickle = "\x80\x02" "ctorch._utils\n_rebuild_tensor_v2\n(" "(X\x07\x00\x00\x00storage"
+                        "ctorch\nFloatStorage\nX\x01\x00\x00\x00" "0" "X\x03\x00\x00\x00" "cpuK\x04tQ" "K\x00"
+                        "("s + big + "t(K\x04t" "\x89" "ccollections\nOrderedDict\n)RtR.";
+    const auto unpickle = [&](const std::string& bytes) { return ck::unpickle(bytes.data(), bytes.size(), four, "'view'"); };
+    CHECK_THROWS_AS(unpickle(pickle), vita::io_error);
+    CHECK_THROWS_WITH(unpickle(pickle), Contains("malformed tensor: sizes (4611686018427387905) and strides (4) overflow "
+                                                 "64 bits at offset"));
+    // The same view of 4 elements loads.
+    auto fine = pickle;
+    fine.replace(fine.find(big), big.size(), "K\x04");
+    fine.replace(fine.find("(K\x04t\x89"), 4, "(K\x01t");
+    CHECK(unpickle(fine).as_tensor().sizes() == torch::IntArrayRef{4});
+}
+
+TEST_CASE("a storage that declares more elements than its record holds is refused before multiplying", "[nn][checkpoint]")
+{
+    scratch_dir dir;
+    const auto path = dir.file("huge.pt");
+    // {"w": a float tensor on a storage that declares 2^62 elements}: numel × 4 bytes overflowed.
+    std::string pickle;
+    {
+        ck::dict d;
+        d.set("w", torch::zeros({4}));
+        pickle = ck::pickle(std::move(d), [](const torch::Tensor&) { return std::string("0"); });
+    }
+    const std::string four = "K\x04tQ";  // numel 4 (BININT1), end of the persistent id tuple
+    const auto at = pickle.find(four);
+    REQUIRE(at != std::string::npos);
+    pickle.replace(at, 2, "\x8a\x08" + std::string("\x00\x00\x00\x00\x00\x00\x00\x40", 8));
+    write_archive(path, pickle, {{"data/0", std::string(16, '\0')}});
+    CHECK_THROWS_MATCHES(ck::load_checkpoint(path), vita::io_error,
+                         Catch::Matchers::Message("vita: checkpoint '" + path + "' is corrupt: record 'data/0' holds 16 "
+                                                  "bytes but its storage declares 4611686018427387904 Float elements "
+                                                  "of 4 bytes"));
+}

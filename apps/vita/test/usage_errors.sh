@@ -102,6 +102,19 @@ YAML
             -- "$vita" sam2 encode "${common[@]}" --config "$work/small.yaml" --size 512
         expect 1 "'$work/model.pt' is not a checkpoint" -- "$vita" sam2 encode "${common[@]}" --config "$work/small.yaml" --size 1024
         expect 1 "'$work/model.pt' is not a checkpoint" -- "$vita" sam2 encode "${common[@]}" --config "$work/small.yaml"
+        # Inputs of the fuzzing campaign (docs/fuzzing.md, "Findings"): a SAM2 config that is a YAML
+        # scalar threw YAML::BadSubscript; a key that is a YAML list threw
+        # YAML::TypedBadConversion, and aliases of aliases expanded 2^24 values out of 600 bytes.
+        printf 'model\n' > "$work/scalar.yaml"
+        expect 1 "vita: SAM2 config '$work/scalar.yaml' is not a YAML map (it needs a 'model' mapping)" \
+            -- "$vita" sam2 encode "${common[@]}" --config "$work/scalar.yaml"
+        printf '? [a, b]\n: 1\n' > "$work/key.yaml"
+        expect 1 "vita: config '$work/key.yaml': a key is a YAML list, not a name" \
+            -- "$vita" model info --config "$work/key.yaml"
+        printf 'a0: &a0 [1, 1]\n' > "$work/bomb.yaml"
+        for i in $(seq 1 23); do printf 'a%d: &a%d [*a%d, *a%d]\n' "$i" "$i" $((i - 1)) $((i - 1)) >> "$work/bomb.yaml"; done
+        expect 1 "vita: config '$work/bomb.yaml' holds more than 100000 values once its YAML aliases are expanded" \
+            -- timeout 120 "$vita" model info --config "$work/bomb.yaml"
     fi
 fi
 

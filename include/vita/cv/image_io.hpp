@@ -3,6 +3,11 @@
 /// Reading and writing 8-bit and 16-bit images (PNG and whatever else OpenCV's imgcodecs reads)
 /// as row-major host buffers. Needs the `vita::opencv` target.
 ///
+/// Reads refuse, before OpenCV allocates anything, a PNG whose header declares more pixels than
+/// its bytes can hold (deflate compresses at most 1032:1, so a 67-byte file that declares
+/// 30000 × 30000 pixels is corrupt, not a 900 MB image), and turn OpenCV's own refusals (an image
+/// over its 2^30-pixel limit) into `vita::io_error`s that name the file.
+///
 /// Writes go to a temporary name in the same folder and are renamed into place, so a file under
 /// its final name is always complete: batch tools can resume by skipping outputs that exist.
 ///
@@ -11,9 +16,12 @@
 /// vita::cv::write_image("risk.png", values.data(), {H, W, 1});
 /// @endcode
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -66,6 +74,48 @@ inline const char* depth_name(int depth)
     }
 }
 
+/// Why the PNG at `path` cannot hold the image its header declares, or "" (also for a file that is
+/// not a PNG: its decoder checks it). The filtered image data — one filter byte per row and the
+/// packed samples — is deflated, and deflate's best ratio is 1032:1, so a file of S bytes holds at
+/// most 1032·S bytes of it.
+inline std::string png_size_problem(const std::string& path)
+{
+    unsigned char h[26];  // signature (8), IHDR length (4) and type (4), width, height (4 + 4), bit depth, colour type
+    std::ifstream in(path, std::ios::binary);
+    if (!in.read(reinterpret_cast<char*>(h), sizeof h) || std::memcmp(h, "\x89PNG\r\n\x1a\n", 8) != 0 ||
+        std::memcmp(h + 12, "IHDR", 4) != 0)
+        return {};
+    const auto be32 = [&](int at) {
+        return std::uint32_t{h[at]} << 24 | std::uint32_t{h[at + 1]} << 16 | std::uint32_t{h[at + 2]} << 8 | h[at + 3];
+    };
+    const double width = be32(16), height = be32(20), bits = h[24];
+    const int colour = h[25];
+    const double samples = colour == 2 ? 3 : colour == 4 ? 2 : colour == 6 ? 4 : 1;  // RGB, grey+alpha, RGBA
+    const double data = height * (1 + std::ceil(width * samples * bits / 8));
+    std::error_code ec;
+    const auto size = static_cast<double>(std::filesystem::file_size(path, ec));
+    if (ec || data <= 1032 * size)
+        return {};
+    return "its header declares " + std::to_string(be32(16)) + " x " + std::to_string(be32(20)) + " pixels (" +
+           std::to_string(static_cast<std::uint64_t>(data)) + " bytes of image data) but a PNG of " +
+           std::to_string(static_cast<std::uint64_t>(size)) + " bytes holds at most 1032 times its size";
+}
+
+/// `cv::imread(path, flags)` after the checks of the file comment; throws `vita::io_error` naming
+/// `what` and the file. An empty result (a file OpenCV does not decode) is returned as is.
+inline ::cv::Mat imread_bounded(const std::string& path, int flags, const std::string& what)
+{
+    if (!std::filesystem::is_regular_file(path))
+        throw io_error("cannot open " + what + " '" + path + "': no such file");
+    if (const auto problem = png_size_problem(path); !problem.empty())
+        throw io_error("cannot read " + what + " '" + path + "': " + problem);
+    try {
+        return ::cv::imread(path, flags);
+    } catch (const ::cv::Exception& e) {
+        throw io_error("cannot read " + what + " '" + path + "': " + e.what());
+    }
+}
+
 }  // namespace detail
 
 /// Reads `path` unchanged (no conversion of depth or channels). Throws `vita::io_error` when the
@@ -73,9 +123,7 @@ inline const char* depth_name(int depth)
 template <class T>
 raster<T> read_image(const std::string& path)
 {
-    if (!std::filesystem::is_regular_file(path))
-        throw io_error("cannot open image '" + path + "': no such file");
-    const ::cv::Mat m = ::cv::imread(path, ::cv::IMREAD_UNCHANGED);
+    const ::cv::Mat m = detail::imread_bounded(path, ::cv::IMREAD_UNCHANGED, "image");
     if (m.empty())
         throw corrupt_file_error("cannot read image '" + path + "' (not an image format OpenCV decodes, or corrupt)");
     if (m.depth() != detail::cv_depth<T>())

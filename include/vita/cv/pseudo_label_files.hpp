@@ -125,9 +125,7 @@ inline geometry::image<std::uint8_t> read_traversable(const std::string& path,
         ids.cols = a.shape[1];
         ids.values = std::move(a.values);
     } else {
-        if (!std::filesystem::is_regular_file(path))
-            throw io_error("cannot open label mask '" + path + "': no such file");
-        const ::cv::Mat m = ::cv::imread(path, ::cv::IMREAD_UNCHANGED);
+        const ::cv::Mat m = detail::imread_bounded(path, ::cv::IMREAD_UNCHANGED, "label mask");
         if (m.empty())
             throw corrupt_file_error("cannot read label mask '" + path + "' (not an image format OpenCV decodes, or corrupt)");
         if (m.channels() != 1 || (m.depth() != CV_8U && m.depth() != CV_16U))

@@ -22,6 +22,7 @@
 
 #include <vita/core/error.hpp>
 #include <vita/core/shape.hpp>
+#include <vita/cv/image_io.hpp>
 #include <vita/io/npy.hpp>
 
 namespace vita::data {
@@ -33,6 +34,8 @@ inline ::cv::Mat imread_checked(const std::filesystem::path& file, int flags, co
 {
     if (!std::filesystem::is_regular_file(file))
         throw argument_error(std::string("cannot open ") + what + " '" + file.string() + "': no such file");
+    if (const auto problem = cv::detail::png_size_problem(file.string()); !problem.empty())
+        throw argument_error(std::string("cannot decode ") + what + " '" + file.string() + "': " + problem);
     ::cv::Mat m;
     try {
         m = ::cv::imread(file.string(), flags);

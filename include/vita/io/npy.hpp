@@ -5,7 +5,10 @@
 /// Supported element types: float32, float64, uint8, uint16, int32, int64, bool (read as uint8).
 /// `read_npy` converts to the requested element type, so a float64 depth map can be read as float.
 /// Fortran-order and big-endian files, object arrays and truncated data are rejected with a
-/// `vita::io_error` naming the file and what was found.
+/// `vita::io_error` naming the file and what was found. The declared shape is checked against the
+/// bytes the file holds before anything is allocated, so a 100-byte file that declares 2^40
+/// elements is refused at once; a floating-point value that is NaN or outside the range of an
+/// integer `T` (a float file read as labels) is refused rather than converted (undefined in C++).
 ///
 /// @code
 /// vita::io::npy_array<float> depth = vita::io::read_npy<float>("depth/000001.npy");   // shape {H, W}
@@ -16,6 +19,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -94,18 +98,44 @@ inline shape_t parse_shape(const std::string& text, const std::string& file)
         if (v < 0)
             throw corrupt_file_error("'" + file + "' has a negative extent in shape " + text);
         shape.push_back(v);
+        if (shape.size() > 32)
+            throw io_error("'" + file + "' has more than 32 dimensions in shape " + text);
         i += used;
     }
     return shape;
 }
 
+/// The number of elements of `shape`, or an `io_error` when it does not fit in 64 bits.
+inline std::uint64_t checked_numel(const shape_t& shape, const std::string& file)
+{
+    std::uint64_t n = 1;
+    for (const auto d : shape) {
+        const auto e = static_cast<std::uint64_t>(d);
+        if (e != 0 && n > std::numeric_limits<std::uint64_t>::max() / e)
+            throw io_error("'" + file + "' declares shape " + to_string(shape) + ", more elements than 64 bits count");
+        n *= e;
+    }
+    return n;
+}
+
 template <class Dst, class Src>
-void convert(const char* bytes, std::size_t n, std::vector<Dst>& out)
+void convert(const char* bytes, std::size_t n, std::vector<Dst>& out, const std::string& file)
 {
     out.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         Src v;
         std::memcpy(&v, bytes + i * sizeof(Src), sizeof(Src));
+        if constexpr (std::is_floating_point_v<Src> && std::is_integral_v<Dst>) {
+            // [lowest, max + 1): both bounds are powers of two, exact in double.
+            const double lo = static_cast<double>(std::numeric_limits<Dst>::lowest());
+            const double hi = 2.0 * static_cast<double>(std::numeric_limits<Dst>::max() / 2 + 1);
+            if (!(v >= lo && v < hi)) {
+                char text[32];
+                std::snprintf(text, sizeof text, "%g", static_cast<double>(v));
+                throw io_error("'" + file + "' holds the value " + text + " at element " + std::to_string(i) +
+                               ", which an integer array of this type cannot hold");
+            }
+        }
         out[i] = static_cast<Dst>(v);
     }
 }
@@ -150,7 +180,7 @@ npy_array<T> read_npy(const std::string& path)
         throw io_error("'" + path + "' is stored in Fortran order; expected C order (numpy.ascontiguousarray)");
     npy_array<T> result;
     result.shape = detail::parse_shape(detail::header_value(header, "shape", path), path);
-    const auto n = static_cast<std::size_t>(numel(result.shape));
+    const std::uint64_t n = detail::checked_numel(result.shape, path);
 
     const std::string d = descr.size() >= 2 ? descr.substr(1, descr.size() - 2) : descr;  // strip quotes
     std::size_t elem = 0;
@@ -165,26 +195,36 @@ npy_array<T> read_npy(const std::string& path)
     else
         throw io_error("'" + path + "' has element type " + descr +
                        "; supported: float32, float64, uint8, uint16, int16, int32, int64, bool (little-endian)");
-    std::vector<char> bytes(n * elem);
+    // The bytes the file holds after the header bound what the shape may declare: nothing is
+    // allocated for a shape the file cannot hold.
+    const auto data_start = in.tellg();
+    in.seekg(0, std::ios::end);
+    const auto available = static_cast<std::uint64_t>(in.tellg() - data_start);
+    in.seekg(data_start);
+    if (n > available / elem)
+        throw io_error("'" + path + "' is truncated: expected " + std::to_string(n) + " elements of shape " +
+                       to_string(result.shape) + " (" + std::to_string(elem) + " bytes each) but it holds " +
+                       std::to_string(available) + " bytes of data");
+    std::vector<char> bytes(static_cast<std::size_t>(n * elem));
     if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
         throw corrupt_file_error("'" + path + "' is truncated: expected " + std::to_string(n) + " elements of shape " +
                        to_string(result.shape));
     if (d == "<f4")
-        detail::convert<T, float>(bytes.data(), n, result.values);
+        detail::convert<T, float>(bytes.data(), static_cast<std::size_t>(n), result.values, path);
     else if (d == "<f8")
-        detail::convert<T, double>(bytes.data(), n, result.values);
+        detail::convert<T, double>(bytes.data(), static_cast<std::size_t>(n), result.values, path);
     else if (d == "<i4")
-        detail::convert<T, std::int32_t>(bytes.data(), n, result.values);
+        detail::convert<T, std::int32_t>(bytes.data(), static_cast<std::size_t>(n), result.values, path);
     else if (d == "<i8")
-        detail::convert<T, std::int64_t>(bytes.data(), n, result.values);
+        detail::convert<T, std::int64_t>(bytes.data(), static_cast<std::size_t>(n), result.values, path);
     else if (d == "<u2")
-        detail::convert<T, std::uint16_t>(bytes.data(), n, result.values);
+        detail::convert<T, std::uint16_t>(bytes.data(), static_cast<std::size_t>(n), result.values, path);
     else if (d == "<i2")
-        detail::convert<T, std::int16_t>(bytes.data(), n, result.values);
+        detail::convert<T, std::int16_t>(bytes.data(), static_cast<std::size_t>(n), result.values, path);
     else if (d == "|i1")
-        detail::convert<T, std::int8_t>(bytes.data(), n, result.values);
+        detail::convert<T, std::int8_t>(bytes.data(), static_cast<std::size_t>(n), result.values, path);
     else
-        detail::convert<T, std::uint8_t>(bytes.data(), n, result.values);
+        detail::convert<T, std::uint8_t>(bytes.data(), static_cast<std::size_t>(n), result.values, path);
     return result;
 }
 

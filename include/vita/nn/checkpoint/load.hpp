@@ -17,6 +17,7 @@
 /// @endcode
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include <torch/types.h>
@@ -43,7 +44,14 @@ inline value read_checkpoint(const std::string& path)
     const storage_loader load_storage = [&](const std::string& key, torch::Dtype dtype, std::int64_t numel) {
         const std::string name = "data/" + key;
         const auto bytes = zip.read_record(name);
-        const auto expected = numel * static_cast<std::int64_t>(c10::elementSize(dtype));
+        // A declared element count whose size in bytes does not fit in 64 bits (2^62 floats) is
+        // refused before it is multiplied.
+        const auto element = static_cast<std::int64_t>(c10::elementSize(dtype));
+        if (numel < 0 || numel > std::numeric_limits<std::int64_t>::max() / element)
+            throw io_error("checkpoint '" + path + "' is corrupt: record '" + name + "' holds " +
+                           std::to_string(bytes.numel()) + " bytes but its storage declares " + std::to_string(numel) +
+                           " " + c10::toString(dtype) + " elements of " + std::to_string(element) + " bytes");
+        const auto expected = numel * element;
         if (bytes.numel() != expected)
             throw corrupt_file_error("checkpoint '" + path + "' is corrupt: record '" + name + "' holds " +
                            std::to_string(bytes.numel()) + " bytes but its storage of " + std::to_string(numel) +

@@ -18,6 +18,13 @@
 /// Legacy (pre-1.6) `torch.save` files, `torch.storage._load_from_bytes` and TorchScript
 /// archives are not of this kind. Each storage key is loaded once, on first use.
 ///
+/// Objects are trees: a list or dict that is modified after a second reference to it was taken
+/// (DUP, or BINGET from the memo) is refused, so a recursive object (a list that contains itself,
+/// which `pickle` can write and `torch.save` never does) cannot leak as a reference cycle; shared
+/// references to finished objects load and stay shared. Containers nest at most
+/// `max_pickle_depth` (1000, Python's own recursion limit, which bounds what `pickle` writes)
+/// levels deep, so that destroying the result cannot overflow the stack.
+///
 /// Errors are `vita::io_error`s that name the opcode or global, its byte offset and the source:
 /// "unsupported pickle opcode 0x63 at offset 18 in 'model.pt' (data.pkl)".
 ///
@@ -25,18 +32,22 @@
 /// auto obj = vita::nn::checkpoint::unpickle(bytes.data(), bytes.size(), load_storage, "'model.pt' (data.pkl)");
 /// @endcode
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <optional>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
 #include <torch/types.h>
 
 #include <vita/core/error.hpp>
+#include <vita/core/shape.hpp>
 #include <vita/nn/checkpoint/storage_types.hpp>
 #include <vita/nn/checkpoint/value.hpp>
 
@@ -45,6 +56,9 @@ namespace vita::nn::checkpoint {
 /// Returns the storage of persistent id key `key`: a 1-D CPU tensor of `numel` elements of `dtype`
 /// that views its whole storage from offset 0 (tensors are rebuilt as strided views of it).
 using storage_loader = std::function<torch::Tensor(const std::string& key, torch::Dtype dtype, std::int64_t numel)>;
+
+/// The deepest nesting of lists, tuples and dicts that `unpickle` reads (see the file comment).
+inline constexpr std::size_t max_pickle_depth = 1000;
 
 namespace detail {
 
@@ -76,7 +90,7 @@ public:
                 case '(': marks_.push_back(stack_.size()); break;  // MARK
                 case '0': pop(at); break;                           // POP
                 case '1': pop_mark(at); break;                      // POP_MARK
-                case '2': stack_.push_back(top(at)); break;         // DUP
+                case '2': push_reference(top(at)); break;           // DUP
                 case 'N': stack_.emplace_back(); break;             // NONE
                 case 0x88: stack_.emplace_back(true); break;        // NEWTRUE
                 case 0x89: stack_.emplace_back(false); break;       // NEWFALSE
@@ -94,40 +108,55 @@ public:
                 case 'B': stack_.emplace_back(read_string(read<std::uint32_t>(at), at)); break; // BINBYTES
                 case 'C': stack_.emplace_back(read_string(read<std::uint8_t>(at), at)); break;  // SHORT_BINBYTES
                 case 0x8e: stack_.emplace_back(read_string(read<std::uint64_t>(at), at)); break; // BINBYTES8
-                case ')': stack_.push_back(value::tuple({})); break;                             // EMPTY_TUPLE
-                case 't': stack_.push_back(value::tuple(pop_mark(at))); break;                   // TUPLE
-                case 0x85: stack_.push_back(value::tuple(pop_n(1, at))); break;                  // TUPLE1
-                case 0x86: stack_.push_back(value::tuple(pop_n(2, at))); break;                  // TUPLE2
-                case 0x87: stack_.push_back(value::tuple(pop_n(3, at))); break;                  // TUPLE3
-                case ']': stack_.emplace_back(list{}); break;                                    // EMPTY_LIST
-                case 'l': stack_.emplace_back(pop_mark(at)); break;                              // LIST
-                case 'a': {                                                                      // APPEND
+                case ')': push_container(value::tuple({}), {}, at); break;                      // EMPTY_TUPLE
+                case 't': push_tuple(pop_mark(at), at); break;                                   // TUPLE
+                case 0x85: push_tuple(pop_n(1, at), at); break;                                  // TUPLE1
+                case 0x86: push_tuple(pop_n(2, at), at); break;                                  // TUPLE2
+                case 0x87: push_tuple(pop_n(3, at), at); break;                                  // TUPLE3
+                case ']': push_container(list{}, {}, at); break;                                 // EMPTY_LIST
+                case 'l': {                                                                      // LIST
+                    auto items = pop_mark(at);
+                    const auto depth = 1 + max_depth(items);
+                    push_container(std::move(items), depth, at);
+                    break;
+                }
+                case 'a': {  // APPEND
                     auto item = pop(at);
-                    top_of(value::kind::list, "APPEND", at).as_list().push_back(std::move(item));
+                    auto& l = mutable_top(value::kind::list, "APPEND", at);
+                    grow(l, depth_of(item) + 1, at);
+                    l.as_list().push_back(std::move(item));
                     break;
                 }
                 case 'e': {  // APPENDS
                     auto items = pop_mark(at);
-                    auto& l = top_of(value::kind::list, "APPENDS", at).as_list();
-                    l.insert(l.end(), std::make_move_iterator(items.begin()), std::make_move_iterator(items.end()));
+                    auto& l = mutable_top(value::kind::list, "APPENDS", at);
+                    grow(l, max_depth(items) + 1, at);
+                    l.as_list().insert(l.as_list().end(), std::make_move_iterator(items.begin()),
+                                       std::make_move_iterator(items.end()));
                     break;
                 }
-                case '}': stack_.emplace_back(dict{}); break;  // EMPTY_DICT
-                case 'd': {                                    // DICT
+                case '}': push_container(dict{}, {}, at); break;  // EMPTY_DICT
+                case 'd': {                                       // DICT
+                    auto items = pop_mark(at);
                     value d{dict{}};
-                    set_items(d.as_dict(), pop_mark(at), at);
-                    stack_.push_back(std::move(d));
+                    const auto depth = 1 + max_depth(items);
+                    set_items(d.as_dict(), std::move(items), at);
+                    push_container(std::move(d), depth, at);
                     break;
                 }
                 case 's': {  // SETITEM
                     auto v = pop(at);
                     auto k = pop(at);
-                    top_of(value::kind::dict, "SETITEM", at).as_dict().set(std::move(k), std::move(v));
+                    auto& d = mutable_top(value::kind::dict, "SETITEM", at);
+                    grow(d, std::max(depth_of(k), depth_of(v)) + 1, at);
+                    d.as_dict().set(std::move(k), std::move(v));
                     break;
                 }
                 case 'u': {  // SETITEMS
                     auto items = pop_mark(at);
-                    set_items(top_of(value::kind::dict, "SETITEMS", at).as_dict(), std::move(items), at);
+                    auto& d = mutable_top(value::kind::dict, "SETITEMS", at);
+                    grow(d, max_depth(items) + 1, at);
+                    set_items(d.as_dict(), std::move(items), at);
                     break;
                 }
                 case 'q': memo_[read<std::uint8_t>(at)] = top(at); break;   // BINPUT
@@ -137,8 +166,8 @@ public:
                     memo_[index] = top(at);
                     break;
                 }
-                case 'h': stack_.push_back(memo(read<std::uint8_t>(at), at)); break;   // BINGET
-                case 'j': stack_.push_back(memo(read<std::uint32_t>(at), at)); break;  // LONG_BINGET
+                case 'h': push_reference(memo(read<std::uint8_t>(at), at)); break;   // BINGET
+                case 'j': push_reference(memo(read<std::uint32_t>(at), at)); break;  // LONG_BINGET
                 case 'c': {                                                            // GLOBAL
                     auto module = read_line(at);
                     auto name = read_line(at);
@@ -156,7 +185,11 @@ public:
                 case 'R': {  // REDUCE
                     auto args = pop(at);
                     auto callable = pop(at);
-                    stack_.push_back(call(callable, args, at));
+                    auto result = call(callable, args, at);
+                    if (result.is(value::kind::dict))  // collections.OrderedDict(): a new, empty dict
+                        push_container(std::move(result), {}, at);
+                    else
+                        stack_.push_back(std::move(result));
                     break;
                 }
                 case 'b': {  // BUILD: only the instance state of an OrderedDict (a state dict's _metadata)
@@ -261,6 +294,84 @@ private:
         if (!v.is(k))
             fail(at, std::string("malformed pickle: ") + opcode + " on a value of type " + v.type_name());
         return v;
+    }
+
+    // The identity of a container (the address of its items), nullptr for other values.
+    static const void* address_of(const value& v)
+    {
+        switch (v.type()) {
+            case value::kind::list: return &v.as_list();
+            case value::kind::tuple: return &v.as_tuple();
+            case value::kind::dict: return &v.as_dict();
+            default: return nullptr;
+        }
+    }
+
+    /// The nesting depth of `v`: 0 for a scalar, 1 for an empty container.
+    std::size_t depth_of(const value& v) const
+    {
+        const void* a = address_of(v);
+        if (!a)
+            return 0;
+        const auto it = depth_.find(a);
+        return it == depth_.end() ? 1 : it->second;
+    }
+
+    std::size_t max_depth(const std::vector<value>& items) const
+    {
+        std::size_t d = 0;
+        for (const auto& v : items)
+            d = std::max(d, depth_of(v));
+        return d;
+    }
+
+    void check_depth(std::size_t depth, std::size_t at) const
+    {
+        if (depth > max_pickle_depth)
+            fail(at, "malformed pickle: containers nested deeper than " + std::to_string(max_pickle_depth) + " levels");
+    }
+
+    /// Pushes a container made here (not yet referred to elsewhere) of nesting depth `depth`
+    /// (default: 1, empty).
+    void push_container(value v, std::optional<std::size_t> depth, std::size_t at)
+    {
+        const std::size_t d = depth.value_or(1);
+        check_depth(d, at);
+        const void* a = address_of(v);
+        depth_[a] = d;
+        shared_.erase(a);  // the address of a destroyed container may be reused
+        stack_.push_back(std::move(v));
+    }
+
+    void push_tuple(std::vector<value> items, std::size_t at)
+    {
+        const auto depth = 1 + max_depth(items);
+        push_container(value::tuple(std::move(items)), depth, at);
+    }
+
+    /// Pushes a second reference to `v` (DUP, BINGET): a list or dict is from then on read-only.
+    void push_reference(value v)
+    {
+        if (v.is(value::kind::list) || v.is(value::kind::dict))
+            shared_.insert(address_of(v));
+        stack_.push_back(std::move(v));
+    }
+
+    /// The list or dict on top of the stack, to be modified (see the file comment).
+    value& mutable_top(value::kind k, const char* opcode, std::size_t at)
+    {
+        value& v = top_of(k, opcode, at);
+        if (shared_.count(address_of(v)))
+            fail(at, std::string("unsupported pickle: ") + opcode + " modifies a " + v.type_name() +
+                         " after a second reference to it was taken (a recursive object, which vita does not read)");
+        return v;
+    }
+
+    void grow(value& container, std::size_t depth, std::size_t at)
+    {
+        check_depth(depth, at);
+        auto& d = depth_[address_of(container)];
+        d = std::max({d, depth, std::size_t{1}});
     }
 
     value pop(std::size_t at)
@@ -378,16 +489,26 @@ private:
         if (sizes.size() != strides.size())
             fail(at, "malformed tensor: " + std::to_string(sizes.size()) + " sizes but " +
                          std::to_string(strides.size()) + " strides");
-        // The last element the view reaches must lie inside the storage.
+        // The last element the view reaches must lie inside the storage (computed without
+        // overflow: a size or stride of 2^62 in a small file is refused, not wrapped around), and
+        // its number of elements must fit in 64 bits.
+        if (offset < 0)
+            fail(at, "malformed tensor: a negative storage offset " + std::to_string(offset));
         std::int64_t last = offset;
-        bool empty = false;
+        std::int64_t count = 1;
+        bool empty = false, overflow = false;
         for (std::size_t d = 0; d < sizes.size(); ++d) {
             if (sizes[d] < 0 || strides[d] < 0)
                 fail(at, "malformed tensor: a negative size or stride");
             empty = empty || sizes[d] == 0;
-            last += (sizes[d] - 1) * strides[d];
+            std::int64_t reach = 0;
+            overflow = overflow || (sizes[d] > 0 && __builtin_mul_overflow(sizes[d] - 1, strides[d], &reach)) ||
+                       __builtin_add_overflow(last, reach, &last) || __builtin_mul_overflow(count, sizes[d], &count);
         }
-        if (offset < 0 || (!empty && last >= storage.numel()))
+        if (overflow && !empty)
+            fail(at, "malformed tensor: sizes " + vita::to_string(sizes) + " and strides " + vita::to_string(strides) +
+                         " overflow 64 bits");
+        if (!empty && last >= storage.numel())
             fail(at, "malformed tensor: a view of offset " + std::to_string(offset) + " reaches element " +
                          std::to_string(last) + " of a storage of " + std::to_string(storage.numel()));
         return storage.as_strided(sizes, strides, offset);
@@ -426,6 +547,8 @@ private:
     std::vector<std::size_t> marks_;
     std::unordered_map<std::uint64_t, value> memo_;
     std::unordered_map<std::string, torch::Tensor> storages_;
+    std::unordered_map<const void*, std::size_t> depth_;  // of the containers made here
+    std::unordered_set<const void*> shared_;              // lists and dicts referred to twice
 };
 
 }  // namespace detail

@@ -22,8 +22,10 @@
 #include <variant>
 #include <vector>
 
-#include <torch/ordered_dict.h>
+// <torch/types.h> first: <torch/ordered_dict.h> uses TORCH_CHECK without including c10's macros,
+// which clang (unlike gcc) reports in the uninstantiated templates.
 #include <torch/types.h>
+#include <torch/ordered_dict.h>
 
 #include <vita/core/error.hpp>
 
