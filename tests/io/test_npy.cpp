@@ -172,6 +172,7 @@ TEST_CASE("a declared shape is checked against the bytes the .npy file holds bef
         write_bytes(path, bytes);
         CHECK_THROWS_AS(vita::io::read_npy<float>(path), vita::io_error);
         CHECK_THROWS_WITH(vita::io::read_npy<float>(path), Catch::Matchers::Contains(path) && Catch::Matchers::Contains(reason));
+        CHECK(vita::test::throws_exactly<vita::corrupt_file_error>([&] { vita::io::read_npy<float>(path); }));
     };
     // 2^40 float32 elements (4 TiB) declared in a 100-byte file: refused, nothing allocated.
     rejects(npy_bytes("{'descr': '<f4', 'fortran_order': False, 'shape': (1048576, 1048576), }", std::string(36, '\0')),

@@ -101,14 +101,15 @@ inline std::string png_size_problem(const std::string& path)
            std::to_string(static_cast<std::uint64_t>(size)) + " bytes holds at most 1032 times its size";
 }
 
-/// `cv::imread(path, flags)` after the checks of the file comment; throws `vita::io_error` naming
+/// `cv::imread(path, flags)` after the checks of the file comment; throws `vita::corrupt_file_error`
+/// for a PNG whose header declares more pixels than its bytes can hold, `vita::io_error` otherwise, naming
 /// `what` and the file. An empty result (a file OpenCV does not decode) is returned as is.
 inline ::cv::Mat imread_bounded(const std::string& path, int flags, const std::string& what)
 {
     if (!std::filesystem::is_regular_file(path))
         throw io_error("cannot open " + what + " '" + path + "': no such file");
     if (const auto problem = png_size_problem(path); !problem.empty())
-        throw io_error("cannot read " + what + " '" + path + "': " + problem);
+        throw corrupt_file_error("cannot read " + what + " '" + path + "': " + problem);
     try {
         return ::cv::imread(path, flags);
     } catch (const ::cv::Exception& e) {

@@ -99,7 +99,7 @@ inline shape_t parse_shape(const std::string& text, const std::string& file)
             throw corrupt_file_error("'" + file + "' has a negative extent in shape " + text);
         shape.push_back(v);
         if (shape.size() > 32)
-            throw io_error("'" + file + "' has more than 32 dimensions in shape " + text);
+            throw corrupt_file_error("'" + file + "' has more than 32 dimensions in shape " + text);
         i += used;
     }
     return shape;
@@ -112,7 +112,8 @@ inline std::uint64_t checked_numel(const shape_t& shape, const std::string& file
     for (const auto d : shape) {
         const auto e = static_cast<std::uint64_t>(d);
         if (e != 0 && n > std::numeric_limits<std::uint64_t>::max() / e)
-            throw io_error("'" + file + "' declares shape " + to_string(shape) + ", more elements than 64 bits count");
+            throw corrupt_file_error("'" + file + "' declares shape " + to_string(shape) +
+                                     ", more elements than 64 bits count");
         n *= e;
     }
     return n;
@@ -202,9 +203,9 @@ npy_array<T> read_npy(const std::string& path)
     const auto available = static_cast<std::uint64_t>(in.tellg() - data_start);
     in.seekg(data_start);
     if (n > available / elem)
-        throw io_error("'" + path + "' is truncated: expected " + std::to_string(n) + " elements of shape " +
-                       to_string(result.shape) + " (" + std::to_string(elem) + " bytes each) but it holds " +
-                       std::to_string(available) + " bytes of data");
+        throw corrupt_file_error("'" + path + "' is truncated: expected " + std::to_string(n) + " elements of shape " +
+                                 to_string(result.shape) + " (" + std::to_string(elem) + " bytes each) but it holds " +
+                                 std::to_string(available) + " bytes of data");
     std::vector<char> bytes(static_cast<std::size_t>(n * elem));
     if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
         throw corrupt_file_error("'" + path + "' is truncated: expected " + std::to_string(n) + " elements of shape " +

@@ -48,9 +48,10 @@ inline value read_checkpoint(const std::string& path)
         // refused before it is multiplied.
         const auto element = static_cast<std::int64_t>(c10::elementSize(dtype));
         if (numel < 0 || numel > std::numeric_limits<std::int64_t>::max() / element)
-            throw io_error("checkpoint '" + path + "' is corrupt: record '" + name + "' holds " +
-                           std::to_string(bytes.numel()) + " bytes but its storage declares " + std::to_string(numel) +
-                           " " + c10::toString(dtype) + " elements of " + std::to_string(element) + " bytes");
+            throw corrupt_file_error("checkpoint '" + path + "' is corrupt: record '" + name + "' holds " +
+                                     std::to_string(bytes.numel()) + " bytes but its storage declares " +
+                                     std::to_string(numel) + " " + c10::toString(dtype) + " elements of " +
+                                     std::to_string(element) + " bytes");
         const auto expected = numel * element;
         if (bytes.numel() != expected)
             throw corrupt_file_error("checkpoint '" + path + "' is corrupt: record '" + name + "' holds " +
