@@ -30,6 +30,8 @@ if(VITA_HAS_TORCH)
   set_target_properties(vita_torch_commands PROPERTIES OUTPUT_NAME vita-torch-commands PREFIX ""
     LIBRARY_OUTPUT_DIRECTORY ${_vita_module_build_dir})
   target_include_directories(vita_torch_commands PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # `vita eval --dataset goose:…` finds the shipped class remaps (data/remaps) of an uninstalled build here.
+  target_compile_definitions(vita_torch_commands PRIVATE VITA_APP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(vita_torch_commands PRIVATE vita::torch vita::opencv CLI11::CLI11 nlohmann_json::nlohmann_json
                         Threads::Threads)
   set_target_properties(vita_cli PROPERTIES ENABLE_EXPORTS ON)
