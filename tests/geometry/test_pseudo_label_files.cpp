@@ -157,6 +157,14 @@ TEST_CASE("an image whose header declares more pixels than its bytes hold is ref
     CHECK_THROWS_WITH(vita::cv::read_depth(path, 0.001), Catch::Matchers::Contains("its header declares 30000 x 30000"));
     CHECK_THROWS_AS(vita::cv::read_image<std::uint16_t>(path), vita::io_error);
     CHECK_THROWS_WITH(vita::cv::read_image<std::uint16_t>(path), Catch::Matchers::Contains("holds at most 1032 times its size"));
+    // The largest header a PNG can declare (2^32 - 1 squared, 16-bit RGBA): more bytes of image data
+    // than 64 bits count, which the size check once converted to an integer (undefined behaviour,
+    // found by fuzz_image).
+    write(vita::test::png_declaring(4294967295u, 4294967295u, 16, 6, std::string(10, '\0')));
+    CHECK_THROWS_AS(vita::cv::read_image<std::uint8_t>(path), vita::corrupt_file_error);
+    CHECK_THROWS_WITH(vita::cv::read_image<std::uint8_t>(path),
+                      Catch::Matchers::Contains("its header declares 4294967295 x 4294967295 pixels (") &&
+                          Catch::Matchers::Contains(" bytes of image data)"));
     // Just over OpenCV's 2^30-pixel limit in a file large enough to hold it (1 MB): cv::imread
     // threw cv::Exception, which is not a vita error.
     write(vita::test::png_declaring(32768, 32769, 8, 0, std::string(1100000, '\0')));

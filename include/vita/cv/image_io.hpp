@@ -96,8 +96,10 @@ inline std::string png_size_problem(const std::string& path)
     const auto size = static_cast<double>(std::filesystem::file_size(path, ec));
     if (ec || data <= 1032 * size)
         return {};
+    char data_bytes[32];  // up to 2^32 rows of 2^32 · 4 · 255 bits: beyond 64-bit integers, so printed from the double
+    std::snprintf(data_bytes, sizeof data_bytes, "%.0f", data);
     return "its header declares " + std::to_string(be32(16)) + " x " + std::to_string(be32(20)) + " pixels (" +
-           std::to_string(static_cast<std::uint64_t>(data)) + " bytes of image data) but a PNG of " +
+           data_bytes + " bytes of image data) but a PNG of " +
            std::to_string(static_cast<std::uint64_t>(size)) + " bytes holds at most 1032 times its size";
 }
 
