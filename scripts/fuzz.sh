@@ -4,8 +4,8 @@
 #   scripts/fuzz.sh [--time SECONDS] [--runs N] [--smoke] [--table] [TARGET...]
 # --time: seconds per target (default 60); --runs: stop a target after N executions as well
 # (default: no limit). TARGETs: fuzz_npy fuzz_image ... (default: every target that was built).
-# --smoke: the CI check of scripts/test.sh: replays each target's seeds and mutates them for
-# --time seconds (default there: 10) and checks that docs/bad-input.md is what fuzz/bad_inputs.cpp
+# --smoke: the CI check of scripts/test.sh: replays each target's seeds and mutates them (libFuzzer
+# seed 1) for --time seconds (default there: 10) and checks that docs/bad-input.md is what fuzz/bad_inputs.cpp
 # prints; without clang and libFuzzer it says so and succeeds.
 # --table: only rewrites docs/bad-input.md from fuzz/bad_inputs.cpp.
 # Corpora grow in build/fuzz/corpus/<target> (seeded by fuzz/make_seeds.py); a crashing, leaking,
@@ -73,11 +73,15 @@ failed=()
 for t in "${targets[@]}"; do
   corpus=$build/corpus/$t
   mkdir -p "$corpus"
+  # The smoke run of CI mutates from a fixed seed, so that a fresh clone explores the same inputs
+  # every time (a finding there is a reproducible failure, not a flaky one); campaigns draw seeds.
+  seed=()
+  ((smoke)) && seed=(-seed=1)
   echo "=== fuzz.sh: $t for ${seconds} s"
   # -malloc_limit_mb: an input of at most 16 KB that makes a reader allocate 256 MB at once is an
   # unbounded allocation (a declared size not checked against the bytes available).
   # shellcheck disable=SC2086
-  if ! "$build/fuzz/$t" -max_total_time="$seconds" -runs="$runs" -max_len=16384 -timeout="${VITA_FUZZ_TIMEOUT:-30}" \
+  if ! "$build/fuzz/$t" "${seed[@]}" -max_total_time="$seconds" -runs="$runs" -max_len=16384 -timeout="${VITA_FUZZ_TIMEOUT:-30}" \
       -rss_limit_mb=2048 -malloc_limit_mb=256 -print_final_stats=1 -artifact_prefix="$build/artifacts/$t-" \
       ${VITA_FUZZ_FLAGS:-} "$corpus" "$build/seeds/$t" 2>"$build/$t.log"; then
     grep -E "ERROR|SUMMARY|runtime error|Test unit written" "$build/$t.log" >&2 || tail -20 "$build/$t.log" >&2
