@@ -127,10 +127,11 @@ inline class_remap read_class_remap(const std::filesystem::path& file)
         in >> j;
         out.name = j.value("name", file.stem().string());
         for (const auto& [name, value] : j.at("classes").items()) {
-            const auto v = value.get<std::int64_t>();
+            // a float (0.5, 1e75) is refused, not converted (1e75 to an integer is undefined behaviour)
+            const auto v = value.is_number_integer() ? value.get<std::int64_t>() : -1;
             if (v != 0 && v != 1 && v != 255)
                 throw argument_error("the class remap '" + file.string() + "' gives class '" + name + "' the value " +
-                                     std::to_string(v) + "; expected 0, 1 or 255");
+                                     (value.is_number_integer() ? std::to_string(v) : value.dump()) + "; expected 0, 1 or 255");
             out.values[name] = static_cast<std::uint8_t>(v);
         }
     } catch (const nlohmann::json::exception& e) {

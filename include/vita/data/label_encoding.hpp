@@ -95,16 +95,27 @@ public:
             throw argument_error(where + " is not valid JSON: " + e.what());
         }
         std::vector<entry> entries;
+        // Ids and values are JSON integers; a float (0.5, 1e75) is refused, not converted (1e75 to an
+        // integer is undefined behaviour).
+        const auto integer = [&](const nlohmann::json& v) {
+            if (!v.is_number_integer())
+                throw argument_error(where + " holds " + v.dump() + " where an integer is expected");
+            return v.get<std::int64_t>();
+        };
         try {
             if (j.is_object() && j.contains("traversable")) {
-                const auto positive = j.at("traversable").get<std::vector<std::int64_t>>();
+                std::vector<std::int64_t> positive;
+                if (!j.at("traversable").is_array())
+                    throw argument_error(where + ": 'traversable' must be a list of class ids");
+                for (const auto& id : j.at("traversable"))
+                    positive.push_back(integer(id));
                 const auto is_positive = [&](std::int64_t id) {
                     return std::find(positive.begin(), positive.end(), id) != positive.end();
                 };
                 if (j.contains("classes"))
                     for (const auto& c : j.at("classes"))
-                        entries.push_back({c.at("id").get<std::int64_t>(), c.value("name", std::string()),
-                                           static_cast<std::uint8_t>(is_positive(c.at("id").get<std::int64_t>()))});
+                        entries.push_back({integer(c.at("id")), c.value("name", std::string()),
+                                           static_cast<std::uint8_t>(is_positive(integer(c.at("id"))))});
                 for (std::int64_t id : positive)
                     if (std::none_of(entries.begin(), entries.end(), [&](const entry& e) { return e.id == id; }))
                         entries.push_back({id, "", 1});
@@ -114,7 +125,7 @@ public:
                     const std::int64_t id = std::stoll(key, &used);
                     if (used != key.size())
                         throw std::invalid_argument(key);
-                    entries.push_back({id, "", checked_value(value.get<std::int64_t>(), where + " at id " + key)});
+                    entries.push_back({id, "", checked_value(integer(value), where + " at id " + key)});
                 }
             } else {
                 throw argument_error(where + " must be a JSON object");
@@ -122,6 +133,8 @@ public:
         } catch (const nlohmann::json::exception& e) {
             throw argument_error(where + " must read {\"<id>\": 0|1|255, ...} or {\"classes\": [...], \"traversable\": [ids]}: " +
                                  e.what());
+        } catch (const argument_error&) {
+            throw;  // already says what is wrong
         } catch (const std::logic_error& e) {  // std::stoll
             throw argument_error(where + " has a key that is not an integer class id: '" + std::string(e.what()) + "'");
         }
