@@ -262,6 +262,23 @@ void check_equal(const Result& labels, const reference_labels<T, Projection>& re
     CHECK(labels.depth_quantum == ref.quantum);
 }
 
+/// Ground pixels with a box neighbour across a depth jump (not the crease where the box stands).
+auto next_to_box(const vita::test::rendering& scene)
+{
+    return [&scene](std::int64_t r, std::int64_t c) {
+        if (scene.label(r, c) != surface::ground)
+            return false;
+        const std::int64_t dr[] = {-1, 1, 0, 0}, dc[] = {0, 0, -1, 1};
+        for (int k = 0; k < 4; ++k) {
+            const std::int64_t rr = r + dr[k], cc = c + dc[k];
+            if (rr >= 0 && rr < scene.label.rows && cc >= 0 && cc < scene.label.cols &&
+                scene.label(rr, cc) == surface::box && scene.depth(rr, cc) < 0.9 * scene.depth(r, c))
+                return true;
+        }
+        return false;
+    };
+}
+
 }  // namespace
 
 TEMPLATE_TEST_CASE("flat ground gets zero slope and elevation risk on every ground pixel", "[geometry][pseudo_labels]",
@@ -402,34 +419,22 @@ TEMPLATE_TEST_CASE("ground next to an obstacle gets no slope spike with one-side
                    "[geometry][pseudo_labels][normals]", float, double)
 {
     const auto scene = vita::test::render(box_scene(0.8));
-    // Ground pixels with a box neighbour across a depth jump (not the crease where the box stands).
-    const auto next_to_box = [&](std::int64_t r, std::int64_t c) {
-        if (scene.label(r, c) != surface::ground)
-            return false;
-        const std::int64_t dr[] = {-1, 1, 0, 0}, dc[] = {0, 0, -1, 1};
-        for (int k = 0; k < 4; ++k) {
-            const std::int64_t rr = r + dr[k], cc = c + dc[k];
-            if (rr >= 0 && rr < scene.label.rows && cc >= 0 && cc < scene.label.cols &&
-                scene.label(rr, cc) == surface::box && scene.depth(rr, cc) < 0.9 * scene.depth(r, c))
-                return true;
-        }
-        return false;
-    };
+    const auto next_to_box_pixel = next_to_box(scene);
     const bool inverse = GENERATE(false, true);
     INFO((inverse ? "inverse depth" : "depth"));
     paper_pseudo_labeler labeler;
     const auto one_sided = run<TestType>(scene, inverse, labeler);
-    CHECK(over(one_sided.slope, next_to_box).count > 20);
-    CHECK(over(one_sided.slope, next_to_box).max < zero_tol<TestType>);
+    CHECK(over(one_sided.slope, next_to_box_pixel).count > 20);
+    CHECK(over(one_sided.slope, next_to_box_pixel).max < zero_tol<TestType>);
 
     labeler.stencil.at_edges = occlusion::keep;  // the paper's literal central differences
     const auto central = run<TestType>(scene, inverse, labeler);
-    CHECK(over(central.slope, next_to_box).max > 0.5);
+    CHECK(over(central.slope, next_to_box_pixel).max > 0.5);
 
     labeler.stencil.at_edges = occlusion::invalid;
     const auto excluded = run<TestType>(scene, inverse, labeler);
     CHECK(excluded.valid_pixels < one_sided.valid_pixels);
-    CHECK(over(excluded.slope, next_to_box).max < zero_tol<TestType>);
+    CHECK(over(excluded.slope, next_to_box_pixel).max < zero_tol<TestType>);
 }
 
 namespace {
@@ -460,23 +465,6 @@ image<T> quantised(const image<double>& depth, bool inverse, double quantum)
     for (std::size_t i = 0; i < out.values.size(); ++i)
         out.values[i] = static_cast<T>(std::round((inverse ? 1 / depth.values[i] : depth.values[i]) / quantum) * quantum);
     return out;
-}
-
-/// Ground pixels with a box neighbour across a depth jump (not the crease where the box stands).
-auto next_to_box(const vita::test::rendering& scene)
-{
-    return [&scene](std::int64_t r, std::int64_t c) {
-        if (scene.label(r, c) != surface::ground)
-            return false;
-        const std::int64_t dr[] = {-1, 1, 0, 0}, dc[] = {0, 0, -1, 1};
-        for (int k = 0; k < 4; ++k) {
-            const std::int64_t rr = r + dr[k], cc = c + dc[k];
-            if (rr >= 0 && rr < scene.label.rows && cc >= 0 && cc < scene.label.cols &&
-                scene.label(rr, cc) == surface::box && scene.depth(rr, cc) < 0.9 * scene.depth(r, c))
-                return true;
-        }
-        return false;
-    };
 }
 
 }  // namespace
