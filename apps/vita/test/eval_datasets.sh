@@ -150,14 +150,7 @@ PY
 # A micro model trained for a few seconds on a tiny synthetic dataset: untrained, T stays below τ
 # everywhere and the counts at τ would be trivially equal across domains and corruptions.
 "$vita" synth --out "$work/synth" --scenes 8 --size 64 --seed 2 --split-fractions 0.5,0.25,0.25,0 --contact-sheet 0 > /dev/null
-cat > "$work/micro.yaml" <<'YAML'
-image_size: 64
-trunk: {embed_dim: 8, num_heads: 1, stages: [1, 1, 1, 2], global_att_blocks: [4], window_spec: [4, 2, 2, 1]}
-hidden_dim: 32
-cmt: {num_heads: 2, mlp_dim: 64}
-aux_depth_channels: 8
-train: {epochs: 20, batch_size: 2, log_every: 100, seed: 5, warmup_steps: 1, lr: {encoder: 1.0e-2, decoder: 1.0e-2, geometric: 1.0e-2}}
-YAML
+{ cat "$(dirname "${BASH_SOURCE[0]}")/micro-model.yaml"; echo 'train: {epochs: 20, batch_size: 2, log_every: 100, seed: 5, warmup_steps: 1, lr: {encoder: 1.0e-2, decoder: 1.0e-2, geometric: 1.0e-2}}'; } > "$work/micro.yaml"
 "$vita" train --config a5-vita-cpu --config "$work/micro.yaml" --data "$work/synth" --out "$work/run" --threads 1 \
   --workers 1 > /dev/null
 model=$work/run/best.pt

@@ -16,14 +16,7 @@ work=$2
 rm -rf "$work"
 mkdir -p "$work"
 "$vita" synth --out "$work/data" --scenes 14 --size 64 --seed 2 --split-fractions 0.5,0.15,0.15,0.2 --contact-sheet 0 >/dev/null
-cat > "$work/micro.yaml" <<'YAML'
-image_size: 64
-trunk: {embed_dim: 8, num_heads: 1, stages: [1, 1, 1, 2], global_att_blocks: [4], window_spec: [4, 2, 2, 1]}
-hidden_dim: 32
-cmt: {num_heads: 2, mlp_dim: 64}
-aux_depth_channels: 8
-train: {epochs: 2, batch_size: 2, log_every: 1, seed: 5, warmup_steps: 1, lr: {encoder: 1.0e-3, decoder: 1.0e-3, geometric: 1.0e-3}}
-YAML
+{ cat "$(dirname "${BASH_SOURCE[0]}")/micro-model.yaml"; echo 'train: {epochs: 2, batch_size: 2, log_every: 1, seed: 5, warmup_steps: 1, lr: {encoder: 1.0e-3, decoder: 1.0e-3, geometric: 1.0e-3}}'; } > "$work/micro.yaml"
 cat > "$work/kill.yaml" <<'YAML'
 train: {epochs: 12, checkpoint_every: 1}
 YAML
