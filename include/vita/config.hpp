@@ -7,6 +7,9 @@
 /// - `VITA_INLINE` / `VITA_INLINE_LAMBDA`: force inlining of a function / a lambda's body (GCC and
 ///   Clang; plain `inline` elsewhere). vita's per-pixel helpers and element-wise policies use them,
 ///   so that the vectorised loops of <vita/core/isa.hpp> are compiled as one piece.
+/// - `VITA_NOINLINE`: keep a function out of its callers (GCC and Clang; nothing elsewhere), so
+///   that a rare path called from an `isa::run` kernel is compiled once, with the translation
+///   unit's own flags, and gives the same floating-point results at every instruction-set level.
 /// - `VITA_DISABLE_TYPE_CHECKS`: the single escape hatch that turns the sentence-style
 ///   `static_assert`s on template arguments off (for exotic types that satisfy the contract in
 ///   ways the detection traits cannot see).
@@ -33,5 +36,12 @@
 #    define VITA_INLINE_LAMBDA __attribute__((always_inline))
 #  else
 #    define VITA_INLINE_LAMBDA
+#  endif
+#endif
+#ifndef VITA_NOINLINE
+#  if defined(__GNUC__)
+#    define VITA_NOINLINE [[gnu::noinline]]
+#  else
+#    define VITA_NOINLINE
 #  endif
 #endif

@@ -3,14 +3,18 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include <vita/corrupt/blur.hpp>
+#include <vita/corrupt/detail/random.hpp>
 #include <vita/corrupt/digital.hpp>
 #include <vita/corrupt/noise.hpp>
 #include <vita/corrupt/plasma.hpp>
 #include <vita/corrupt/weather.hpp>
 
 #include "images.hpp"
+#include "support/isa.hpp"
 
 using namespace vita::corrupt;
 
@@ -37,6 +41,40 @@ TEST_CASE("Gaussian noise has the standard deviation sigma on an unclipped grey 
         const auto [mean, stddev] = difference_moments(grey, gaussian_noise{sigma}(grey, 1));
         CHECK(mean == Approx(0.0).margin(0.3));
         CHECK(stddev == Approx(255.0 * sigma).epsilon(0.02));
+    }
+}
+
+TEST_CASE("Gaussian noise and the snow layer are the ziggurat's deviates per value, at every instruction-set level",
+          "[corrupt][noise]")
+{
+    // The block-wise generator (detail::scaled_normals) against the per-value definition, normal_at.
+    namespace d = vita::corrupt::detail;
+    const d::ziggurat_tables& z = d::ziggurat_tables::get();
+    for (const int channels : {1, 3}) {
+        const cv::Mat image = vita::test::textured(37, 53, channels);  // 5883 values: blocks of 256 and a remainder
+        const std::uint8_t* in = image.ptr<std::uint8_t>();
+        for (const double sigma : {0.26, 0.9}) {  // 0.9 saturates often
+            const std::uint64_t seed = 7, key = d::stream_key(seed, 0);
+            cv::Mat expected(image.size(), image.type());
+            for (std::size_t i = 0; i < image.total() * channels; ++i)
+                expected.ptr<std::uint8_t>()[i] = cv::saturate_cast<std::uint8_t>(in[i] + 255.0 * sigma * d::normal_at(z, key, i));
+            for (const auto level : vita::test::isa_copies("gaussian_noise")) {
+                const vita::isa::scoped_limit limit{level};
+                vita::test::ran("gaussian_noise");
+                INFO(vita::isa::to_string(vita::isa::active()) << ", " << channels << " channels, sigma " << sigma);
+                CHECK(vita::test::identical(gaussian_noise{sigma}(image, seed), expected));
+            }
+        }
+    }
+    std::vector<float> layer(1000);
+    for (const auto level : vita::test::isa_copies("detail::fill_normal")) {
+        const vita::isa::scoped_limit limit{level};
+        vita::test::ran("detail::fill_normal");
+        d::fill_normal(layer.data(), layer.size(), 5, 0.55, 0.3);
+        std::size_t same = 0;
+        for (std::size_t i = 0; i < layer.size(); ++i)
+            same += layer[i] == static_cast<float>(0.55 + 0.3 * d::normal_at(z, 5, i));
+        CHECK(same == layer.size());
     }
 }
 

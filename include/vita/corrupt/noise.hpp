@@ -19,7 +19,9 @@
 
 #include <opencv2/core.hpp>
 
+#include <vita/config.hpp>
 #include <vita/core/check.hpp>
+#include <vita/core/isa.hpp>
 #include <vita/corrupt/detail/image.hpp>
 #include <vita/corrupt/detail/random.hpp>
 
@@ -35,17 +37,24 @@ struct gaussian_noise
     {
         detail::check_image(image);
         check_at_least(sigma, 0.0, "sigma");
-        // One pass on the 0–255 scale: round(clip(255 x + 255 σ z)).
+        // One pass on the 0–255 scale, a block of deviates at a time: round(clip(255 x + 255 σ z)).
         const ::cv::Mat src = image.isContinuous() ? image : image.clone();
         ::cv::Mat out(src.size(), src.type());
-        const std::uint8_t* in = src.ptr<std::uint8_t>();
-        std::uint8_t* o = out.ptr<std::uint8_t>();
         const std::uint64_t key = detail::stream_key(seed, 0);
         const double scale = 255.0 * sigma;
         const detail::ziggurat_tables& z = detail::ziggurat_tables::get();
         const std::size_t n = src.total() * src.channels();
-        for (std::size_t i = 0; i < n; ++i)
-            o[i] = ::cv::saturate_cast<std::uint8_t>(in[i] + scale * detail::normal_at(z, key, i));
+        isa::run([&]() VITA_INLINE_LAMBDA {
+            const std::uint8_t* in = src.ptr<std::uint8_t>();  // locals: the 8-bit stores could alias captures
+            std::uint8_t* o = out.ptr<std::uint8_t>();
+            double noise[detail::normal_block];
+            for (std::size_t first = 0; first < n; first += detail::normal_block) {
+                const std::size_t count = std::min(detail::normal_block, n - first);
+                detail::scaled_normals(z, key, first, count, scale, noise);
+                for (std::size_t i = 0; i < count; ++i)
+                    o[first + i] = detail::round_to_u8(in[first + i] + noise[i]);
+            }
+        });
         return out;
     }
 };

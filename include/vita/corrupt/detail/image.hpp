@@ -3,10 +3,12 @@
 /// The image contract shared by every corruption (8-bit, 1 or 3 channels, any size) and the two
 /// conversions around the float working copy: uint8 → [0, 1] and back, clipped and rounded.
 
+#include <cstdint>
 #include <string>
 
 #include <opencv2/core.hpp>
 
+#include <vita/config.hpp>
 #include <vita/core/error.hpp>
 #include <vita/cv/image_io.hpp>  // cv::detail::depth_name
 
@@ -43,6 +45,19 @@ inline ::cv::Mat from_unit(const ::cv::Mat& unit)
     ::cv::Mat out;
     unit.convertTo(out, CV_8U, 255.0);
     return out;
+}
+
+/// round(clip(v, 0, 255)) as uint8, half to even: `cv::saturate_cast<std::uint8_t>(v)` for any v
+/// but NaN, in a form that vectorises at every instruction-set level: adding and subtracting
+/// 1.5 · 2^52 rounds |v| < 2^51 to an integer (in the default rounding mode) and leaves larger
+/// values beyond the clip.
+VITA_INLINE std::uint8_t round_to_u8(double v)
+{
+    constexpr double shift = 0x1.8p52;
+    double r = (v + shift) - shift;
+    r = r < 0.0 ? 0.0 : r;
+    r = r > 255.0 ? 255.0 : r;
+    return static_cast<std::uint8_t>(static_cast<int>(r));
 }
 
 }  // namespace vita::corrupt::detail

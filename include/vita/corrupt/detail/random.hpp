@@ -6,10 +6,13 @@
 /// A stream's key is `synth::hash(seed, stream_id)`; element n is the n-th SplitMix64 output
 /// `synth::mix64(key + n·γ)`, γ = 0x9e3779b97f4a7c15 (Steele, Lea & Flood, OOPSLA 2014).
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 
+#include <vita/config.hpp>
+#include <vita/core/isa.hpp>
 #include <vita/synth/noise.hpp>
 
 namespace vita::corrupt::detail {
@@ -32,18 +35,19 @@ constexpr long integer_from(std::uint32_t bits, long lo, long hi)
 /// The 128-layer ziggurat of the standard normal (G. Marsaglia, W. W. Tsang, "The Ziggurat Method
 /// for Generating Random Variables", J. Statistical Software 5(8), 2000): layer boundaries x_i with
 /// equal areas v = 9.91256303526217e-3, the base strip ending at r = 3.442619855899.
-/// k[i] = the acceptance bound of layer i for a 31-bit magnitude, w[i] = x_i / 2^31, f[i] = e^{-x_i²/2}.
+/// k[i] = the acceptance bound of layer i for a 31-bit magnitude (an integer, held as a double so
+/// that the vectorised test of `scaled_normals` compares doubles only), w[i] = x_i / 2^31,
+/// f[i] = e^{-x_i²/2}.
 struct ziggurat_tables
 {
-    std::uint32_t k[128];
-    double w[128], f[128];
+    double k[128], w[128], f[128];
 
     ziggurat_tables()
     {
         constexpr double m = 2147483648.0, v = 9.91256303526217e-3;
         double d = 3.442619855899, t = d;
         const double q = v / std::exp(-0.5 * d * d);
-        k[0] = static_cast<std::uint32_t>(d / q * m);
+        k[0] = std::floor(d / q * m);
         k[1] = 0;
         w[0] = q / m;
         w[127] = d / m;
@@ -51,7 +55,7 @@ struct ziggurat_tables
         f[127] = std::exp(-0.5 * d * d);
         for (int i = 126; i >= 1; --i) {
             d = std::sqrt(-2.0 * std::log(v / d + std::exp(-0.5 * d * d)));
-            k[i + 1] = static_cast<std::uint32_t>(d / t * m);
+            k[i + 1] = std::floor(d / t * m);
             t = d;
             f[i] = std::exp(-0.5 * d * d);
             w[i] = d / m;
@@ -67,18 +71,21 @@ struct ziggurat_tables
 
 /// Standard normal deviate n of the stream `key` by the ziggurat (see `ziggurat_tables`): the layer
 /// from the low 7 bits and a signed 32-bit value from the high half of element n; outside the
-/// layer's rectangle (about 1.2 % of draws) the wedge or tail test draws from `synth::hash(key, n, j)`,
+/// layer's rectangle (2.75 % of draws: the top layer's always) the wedge or tail test draws from `synth::hash(key, n, j)`,
 /// j = 1, 2, …, and the tail uses Marsaglia's exponential method beyond r.
-inline double normal_at(const ziggurat_tables& z, std::uint64_t key, std::uint64_t n)
+///
+/// Not inlined: `scaled_normals` calls it from every instruction-set copy of its kernel for the
+/// rare draws, and one copy compiled with the translation unit's flags keeps the wedge test's
+/// arithmetic (no fused multiply-add) the same at every level.
+VITA_NOINLINE inline double normal_at(const ziggurat_tables& z, std::uint64_t key, std::uint64_t n)
 {
     constexpr double r = 3.442619855899;
     std::uint64_t h = bits_at(key, n);
     for (std::uint64_t j = 1;; ++j) {
         const auto layer = static_cast<int>(h & 127u);
         const auto value = static_cast<std::int64_t>(h >> 32) - 0x80000000ll;  // in [-2^31, 2^31)
-        const auto magnitude = static_cast<std::uint64_t>(value < 0 ? -value : value);
         const double x = static_cast<double>(value) * z.w[layer];
-        if (magnitude < z.k[layer])
+        if (std::abs(static_cast<double>(value)) < z.k[layer])
             return x;
         auto uniform = [&] { return (static_cast<double>(synth::hash(key, n, j++) >> 11) + 1.0) * 0x1.0p-53; };  // (0, 1]
         if (layer == 0) {  // the tail beyond r
@@ -95,12 +102,47 @@ inline double normal_at(const ziggurat_tables& z, std::uint64_t key, std::uint64
     }
 }
 
+/// The most values `scaled_normals` writes per call.
+constexpr std::size_t normal_block = 256;
+
+/// Writes `out[i]` = scale · z_{first + i} for i < count <= `normal_block`, z_n = `normal_at(z, key, n)`
+/// bit for bit: the ziggurat's rectangle test, which accepts 97.25 % of the draws, runs as one
+/// vectorisable loop over the block, and the rest are redrawn by `normal_at`. The product is rounded
+/// before any addition, so a caller's sum with it is not fused into a multiply-add at any level.
+VITA_INLINE void scaled_normals(const ziggurat_tables& z, std::uint64_t key, std::uint64_t first, std::size_t count,
+                                double scale, double* out)
+{
+    std::uint64_t outside[normal_block];  // 64-bit flags, as wide as the doubles: one vector shape
+    for (std::size_t i = 0; i < count; ++i) {
+        const std::uint64_t h = bits_at(key, first + i);
+        const std::uint64_t layer = h & 127u;
+        const auto value = static_cast<double>(static_cast<std::int32_t>(static_cast<std::uint32_t>(h >> 32) ^ 0x80000000u));  // (h >> 32) - 2^31
+        out[i] = scale * (value * z.w[layer]);
+        outside[i] = !(std::abs(value) < z.k[layer]);
+    }
+    std::uint32_t rare[normal_block];  // the indices outside, gathered without a branch per value
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+        rare[m] = static_cast<std::uint32_t>(i);
+        m += outside[i];
+    }
+    for (std::size_t j = 0; j < m; ++j)
+        out[rare[j]] = scale * normal_at(z, key, first + rare[j]);
+}
+
 /// Fills `out[0..n)` with mean + stddev · z_i, z_i = `normal_at(key, i)`.
 inline void fill_normal(float* out, std::size_t n, std::uint64_t key, double mean, double stddev)
 {
     const ziggurat_tables& z = ziggurat_tables::get();
-    for (std::size_t i = 0; i < n; ++i)
-        out[i] = static_cast<float>(mean + stddev * normal_at(z, key, i));
+    isa::run([&]() VITA_INLINE_LAMBDA {
+        double noise[normal_block];
+        for (std::size_t first = 0; first < n; first += normal_block) {
+            const std::size_t count = std::min(normal_block, n - first);
+            scaled_normals(z, key, first, count, stddev, noise);
+            for (std::size_t i = 0; i < count; ++i)
+                out[first + i] = static_cast<float>(mean + noise[i]);
+        }
+    });
 }
 
 }  // namespace vita::corrupt::detail
