@@ -2,6 +2,7 @@
 #ifdef VITA_WITH_OPENCV
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -210,6 +211,76 @@ TEST_CASE("The plasma fractal spans [0, 1], wraps smoothly and depends on its se
     // rougher (smaller decay) gives larger neighbour differences
     CHECK(vita::test::local_contrast(plasma_fractal(64, 1.4, 1)) > vita::test::local_contrast(p));
     CHECK(plasma_fractal(1, 2.0, 1).at<float>(0, 0) == 0.0f);
+}
+
+TEST_CASE("The plasma fractal is the diamond-square scan of its definition, at every instruction-set level", "[corrupt][weather]")
+{
+    // The definition's order: per step, every square, then the two diamonds of each corner in a row-major scan.
+    auto by_scan = [](int size, double decay, std::uint64_t seed) {
+        const std::uint64_t key = vita::corrupt::detail::stream_key(seed, 0);
+        std::vector<float> m(static_cast<std::size_t>(size) * size, 0.0f);
+        auto at = [&](int r, int c) -> float& { return m[static_cast<std::size_t>(r & (size - 1)) * size + (c & (size - 1))]; };
+        double w = 100.0;
+        auto jitter = [&](int r, int c) {
+            return static_cast<float>(w * w * (2.0 * vita::corrupt::detail::uniform_at(key, std::uint64_t(r) * size + c) - 1.0));
+        };
+        for (int step = size; step >= 2; step /= 2, w /= decay) {
+            const int h = step / 2;
+            for (int r = 0; r < size; r += step)
+                for (int c = 0; c < size; c += step)
+                    at(r + h, c + h) = (at(r, c) + at(r + step, c) + at(r, c + step) + at(r + step, c + step)) / 4.0f + jitter(r + h, c + h);
+            for (int r = 0; r < size; r += step)
+                for (int c = 0; c < size; c += step) {
+                    at(r, c + h) = (at(r - h, c + h) + at(r + h, c + h) + at(r, c) + at(r, c + step)) / 4.0f + jitter(r, c + h);
+                    at(r + h, c) = (at(r + h, c - h) + at(r + h, c + h) + at(r, c) + at(r + step, c)) / 4.0f + jitter(r + h, c);
+                }
+        }
+        const auto [lo, hi] = std::minmax_element(m.begin(), m.end());
+        cv::Mat out(size, size, CV_32F);
+        for (std::size_t i = 0; i < m.size(); ++i)
+            out.ptr<float>()[i] = static_cast<float>((double(m[i]) - *lo) / (double(*hi) - *lo));
+        return out;
+    };
+    for (const auto level : vita::test::isa_copies("plasma_fractal")) {
+        const vita::isa::scoped_limit limit{level};
+        vita::test::ran("plasma_fractal");
+        INFO(vita::isa::to_string(vita::isa::active()));
+        for (const int size : {2, 4, 16, 128})
+            for (const double decay : {2.0, 1.4})
+                CHECK(vita::test::identical(plasma_fractal(size, decay, 3), by_scan(size, decay, 3)));
+    }
+}
+
+TEST_CASE("Fog adds the thickness-weighted plasma and rescales by M / (M + a), at every instruction-set level",
+          "[corrupt][weather]")
+{
+    const cv::Mat image = vita::test::textured(45, 70, 3);  // the plasma's 128 x 128 top-left
+    const double a = 2.5;
+    const cv::Mat p = plasma_fractal(128, 1.7, 9);
+    double max_value = 0;
+    cv::minMaxLoc(image.reshape(1), nullptr, &max_value);
+    const double m = max_value / 255.0;
+    cv::Mat expected(image.size(), image.type());
+    for (int r = 0; r < image.rows; ++r)
+        for (int c = 0; c < image.cols * 3; ++c) {
+            const double x = image.ptr<std::uint8_t>(r)[c] / 255.0;
+            expected.ptr<std::uint8_t>(r)[c] = cv::saturate_cast<std::uint8_t>(255.0 * (x + a * p.at<float>(r, c / 3)) * m / (m + a));
+        }
+    cv::Mat first;
+    for (const auto level : vita::test::isa_copies("fog")) {
+        const vita::isa::scoped_limit limit{level};
+        vita::test::ran("fog");
+        INFO(vita::isa::to_string(vita::isa::active()));
+        const cv::Mat y = fog{a, 1.7}(image, 9);
+        if (first.empty())
+            first = y;
+        CHECK(vita::test::identical(y, first));  // the same bytes from every copy
+        cv::Mat difference;
+        cv::absdiff(y, expected, difference);
+        // float against double: a value next to a rounding tie may go the other way
+        CHECK(cv::norm(difference.reshape(1), cv::NORM_INF) <= 1.0);
+        CHECK(cv::countNonZero(difference.reshape(1)) <= 5);
+    }
 }
 
 TEST_CASE("Fog on a black image stays black; frost blends its texture by the weights", "[corrupt][weather]")

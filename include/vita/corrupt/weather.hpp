@@ -15,11 +15,14 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <vita/config.hpp>
 #include <vita/core/check.hpp>
+#include <vita/core/isa.hpp>
 #include <vita/corrupt/blur.hpp>
 #include <vita/corrupt/detail/image.hpp>
 #include <vita/corrupt/detail/random.hpp>
@@ -110,6 +113,9 @@ struct frost
 /// Fog: \f$ y = \mathrm{clip}\big((x + a\,p)\, M / (M + a), 0, 1\big) \f$ with M = max x over the image and
 /// p the plasma fractal (`plasma_fractal`, decay d) of the next power of two above the longer side,
 /// cropped to the image's top-left. Severities 1–5: (a, d) = (1.5, 2), (2, 2), (2.5, 1.7), (2.5, 1.5), (3, 1.4).
+///
+/// Computed in one float pass over the image on the 0–255 scale, the plasma normalised on the way:
+/// 255 y = (255 x + A (m − m_min)) s with m the heights, A = 255 a / (m_max − m_min), s = M / (M + a).
 struct fog
 {
     double thickness = 1.5;  ///< a, > 0
@@ -119,25 +125,44 @@ struct fog
     {
         detail::check_image(image);
         check_greater(thickness, 0.0, "thickness");
+        check_greater(decay, 0.0, "decay");
         int size = 1;
         while (size < std::max(image.rows, image.cols))
             size *= 2;
-        const ::cv::Mat plasma = plasma_fractal(size, decay, seed);
+        const detail::plasma_heights plasma = detail::diamond_square(size, decay, seed);
         double max_value = 0.0;
         ::cv::minMaxLoc(image.reshape(1), nullptr, &max_value);
-        const double m = max_value / 255.0, scale = m / (m + thickness);
-        const ::cv::Mat x = detail::to_unit(image);
-        ::cv::Mat out(x.size(), x.type());
-        const int cn = x.channels();
-        for (int r = 0; r < x.rows; ++r) {
-            const float* px = x.ptr<float>(r);
-            const float* pp = plasma.ptr<float>(r);
-            float* po = out.ptr<float>(r);
-            for (int c = 0; c < x.cols; ++c)
-                for (int k = 0; k < cn; ++k)
-                    po[c * cn + k] = static_cast<float>((px[c * cn + k] + thickness * pp[c]) * scale);
-        }
-        return detail::from_unit(out);
+        const double m = max_value / 255.0, range = static_cast<double>(plasma.hi) - plasma.lo;
+        const auto s = static_cast<float>(m / (m + thickness));
+        const auto gain = static_cast<float>(range > 0.0 ? 255.0 * thickness / range : 0.0);  // A
+        const float lo = plasma.lo;
+        ::cv::Mat out(image.size(), image.type());
+        const int cn = image.channels(), values = image.cols * cn;
+        std::vector<float> buffer(static_cast<std::size_t>(values));
+        isa::run([&]() VITA_INLINE_LAMBDA {
+            float* fog_line = buffer.data();  // A (m - m_min), then 255 y: stored, so that no copy fuses a product into an addition
+            const int rows = image.rows, cols = image.cols, n = values;  // locals: the 8-bit stores could alias captures
+            for (int r = 0; r < rows; ++r) {
+                const float* heights = plasma.values.ptr<float>(r);
+                if (cn == 1)
+                    for (int c = 0; c < cols; ++c)
+                        fog_line[c] = gain * (heights[c] - lo);
+                else
+                    for (int c = 0; c < cols; ++c) {
+                        const float f = gain * (heights[c] - lo);
+                        fog_line[3 * c] = f;
+                        fog_line[3 * c + 1] = f;
+                        fog_line[3 * c + 2] = f;
+                    }
+                const std::uint8_t* in = image.ptr<std::uint8_t>(r);
+                for (int j = 0; j < n; ++j)
+                    fog_line[j] = (static_cast<float>(in[j]) + fog_line[j]) * s;
+                std::uint8_t* o = out.ptr<std::uint8_t>(r);
+                for (int j = 0; j < n; ++j)
+                    o[j] = detail::round_to_u8(fog_line[j]);
+            }
+        });
+        return out;
     }
 };
 

@@ -4,6 +4,7 @@
 /// conversions around the float working copy: uint8 → [0, 1] and back, clipped and rounded.
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -47,16 +48,19 @@ inline ::cv::Mat from_unit(const ::cv::Mat& unit)
     return out;
 }
 
-/// round(clip(v, 0, 255)) as uint8, half to even: `cv::saturate_cast<std::uint8_t>(v)` for any v
-/// but NaN, in a form that vectorises at every instruction-set level: adding and subtracting
-/// 1.5 · 2^52 rounds |v| < 2^51 to an integer (in the default rounding mode) and leaves larger
-/// values beyond the clip.
-VITA_INLINE std::uint8_t round_to_u8(double v)
+/// round(clip(v, 0, 255)) as uint8, half to even, for float or double v:
+/// `cv::saturate_cast<std::uint8_t>(v)` for any v but NaN, in a form that vectorises at every
+/// instruction-set level: adding and subtracting 1.5 · 2^(p − 1) (p the bits of the significand)
+/// rounds |v| < 2^(p − 2) to an integer in the default rounding mode and leaves larger values beyond the clip.
+/// Pass a value read from memory, not a product: an instruction-set copy with FMA may fuse a
+/// product a · b with the shift into one multiply-add, which rounds a · b + shift unrounded.
+template <class Real>
+VITA_INLINE std::uint8_t round_to_u8(Real v)
 {
-    constexpr double shift = 0x1.8p52;
-    double r = (v + shift) - shift;
-    r = r < 0.0 ? 0.0 : r;
-    r = r > 255.0 ? 255.0 : r;
+    constexpr Real shift = Real(1.5) * static_cast<Real>(std::uint64_t{1} << (std::numeric_limits<Real>::digits - 1));
+    Real r = (v + shift) - shift;
+    r = r < Real(0) ? Real(0) : r;
+    r = r > Real(255) ? Real(255) : r;
     return static_cast<std::uint8_t>(static_cast<int>(r));
 }
 
