@@ -51,4 +51,18 @@ VITA_INLINE T blend(bool c, T a, T b)
     return from_bits<T>((to_bits(a) & m) | (to_bits(b) & ~m));
 }
 
+/// The index of the lowest set bit of x != 0 (C++20's `std::countr_zero`), for walking a bit mask
+/// of the few elements that need a scalar path.
+VITA_INLINE int lowest_set_bit(std::uint64_t x)
+{
+#if defined(__GNUC__)
+    return __builtin_ctzll(x);
+#else
+    int i = 0;
+    for (; (x & 1u) == 0; x >>= 1)
+        ++i;
+    return i;
+#endif
+}
+
 }  // namespace vita::detail

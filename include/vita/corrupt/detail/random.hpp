@@ -12,6 +12,7 @@
 #include <cstdint>
 
 #include <vita/config.hpp>
+#include <vita/core/bits.hpp>
 #include <vita/core/isa.hpp>
 #include <vita/synth/noise.hpp>
 
@@ -120,14 +121,16 @@ VITA_INLINE void scaled_normals(const ziggurat_tables& z, std::uint64_t key, std
         out[i] = scale * (value * z.w[layer]);
         outside[i] = !(std::abs(value) < z.k[layer]);
     }
-    std::uint32_t rare[normal_block];  // the indices outside, gathered without a branch per value
-    std::size_t m = 0;
-    for (std::size_t i = 0; i < count; ++i) {
-        rare[m] = static_cast<std::uint32_t>(i);
-        m += outside[i];
+    for (std::size_t word = 0; word * 64 < count; ++word) {
+        const std::size_t begin = word * 64, end = std::min(begin + 64, count);
+        std::uint64_t mask = 0;
+        for (std::size_t i = begin; i < end; ++i)
+            mask |= outside[i] << (i - begin);
+        for (; mask != 0; mask &= mask - 1) {
+            const std::size_t i = begin + static_cast<std::size_t>(vita::detail::lowest_set_bit(mask));
+            out[i] = scale * normal_at(z, key, first + i);
+        }
     }
-    for (std::size_t j = 0; j < m; ++j)
-        out[rare[j]] = scale * normal_at(z, key, first + rare[j]);
 }
 
 /// Fills `out[0..n)` with mean + stddev · z_i, z_i = `normal_at(key, i)`.
