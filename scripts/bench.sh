@@ -97,7 +97,13 @@ for s in "${sections[@]}"; do
             ;;
         losses) gbench losses "$build/bench/bench_losses" "${agg[@]}" --benchmark_min_time=1 ;;
         synth) gbench synth "$build/bench/bench_synth" "${agg[@]}" --benchmark_min_time=1 ;;
-        corrupt) gbench corrupt "$build/bench/bench_corrupt" "${agg[@]}" --benchmark_min_time=0.5 ;;
+        corrupt)
+            gbench corrupt "$build/bench/bench_corrupt" "${agg[@]}" --benchmark_min_time=0.5
+            if [ $has_avx512 = 1 ]; then  # the corruptions with isa::run kernels (and NumPy) capped at AVX2
+                gbench corrupt-avx2 env "${avx2_cap[@]}" "$build/bench/bench_corrupt" "${agg[@]}" \
+                    --benchmark_min_time=0.5 --benchmark_filter='gaussian_noise|snow|fog|baseline'
+            fi
+            ;;
         sam2) gbench sam2 "$build/bench/bench_torch_sam2" --benchmark_filter='threads:1' ;;
         vita) gbench vita "$build/bench/bench_torch_vita" --benchmark_repetitions=4 \
                   --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true ;;
