@@ -3,10 +3,13 @@
 /// The image contract shared by every corruption (8-bit, 1 or 3 channels, any size) and the two
 /// conversions around the float working copy: uint8 → [0, 1] and back, clipped and rounded.
 
+#include <cstdint>
+#include <limits>
 #include <string>
 
 #include <opencv2/core.hpp>
 
+#include <vita/config.hpp>
 #include <vita/core/error.hpp>
 #include <vita/cv/image_io.hpp>  // cv::detail::depth_name
 
@@ -43,6 +46,22 @@ inline ::cv::Mat from_unit(const ::cv::Mat& unit)
     ::cv::Mat out;
     unit.convertTo(out, CV_8U, 255.0);
     return out;
+}
+
+/// round(clip(v, 0, 255)) as uint8, half to even, for float or double v:
+/// `cv::saturate_cast<std::uint8_t>(v)` for any v but NaN, in a form that vectorises at every
+/// instruction-set level: adding and subtracting 1.5 · 2^(p − 1) (p the bits of the significand)
+/// rounds |v| < 2^(p − 2) to an integer in the default rounding mode and leaves larger values beyond the clip.
+/// Pass a value read from memory, not a product: an instruction-set copy with FMA may fuse a
+/// product a · b with the shift into one multiply-add, which rounds a · b + shift unrounded.
+template <class Real>
+VITA_INLINE std::uint8_t round_to_u8(Real v)
+{
+    constexpr Real shift = Real(1.5) * static_cast<Real>(std::uint64_t{1} << (std::numeric_limits<Real>::digits - 1));
+    Real r = (v + shift) - shift;
+    r = r < Real(0) ? Real(0) : r;
+    r = r > Real(255) ? Real(255) : r;
+    return static_cast<std::uint8_t>(static_cast<int>(r));
 }
 
 }  // namespace vita::corrupt::detail
