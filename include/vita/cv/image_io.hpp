@@ -103,32 +103,36 @@ inline std::string png_size_problem(const std::string& path)
            std::to_string(static_cast<std::uint64_t>(size)) + " bytes holds at most 1032 times its size";
 }
 
-/// `cv::imread(path, flags)` after the checks of the file comment; throws `vita::corrupt_file_error`
-/// for a PNG whose header declares more pixels than its bytes can hold, `vita::io_error` otherwise, naming
-/// `what` and the file. An empty result (a file OpenCV does not decode) is returned as is.
+/// `cv::imread(path, flags)` after the checks of the file comment, never empty. Throws, naming
+/// `what` and the file, `vita::corrupt_file_error` for a PNG whose header declares more pixels than
+/// its bytes can hold and for a file OpenCV does not decode (truncated, not an image), and
+/// `vita::io_error` for a missing file and for OpenCV's own refusals (its pixel limit).
 inline ::cv::Mat imread_bounded(const std::string& path, int flags, const std::string& what)
 {
     if (!std::filesystem::is_regular_file(path))
         throw io_error("cannot open " + what + " '" + path + "': no such file");
     if (const auto problem = png_size_problem(path); !problem.empty())
         throw corrupt_file_error("cannot read " + what + " '" + path + "': " + problem);
+    ::cv::Mat m;
     try {
-        return ::cv::imread(path, flags);
+        m = ::cv::imread(path, flags);
     } catch (const ::cv::Exception& e) {
         throw io_error("cannot read " + what + " '" + path + "': " + e.what());
     }
+    if (m.empty())
+        throw corrupt_file_error("cannot read " + what + " '" + path + "' (not an image format OpenCV decodes, or corrupt)");
+    return m;
 }
 
 }  // namespace detail
 
-/// Reads `path` unchanged (no conversion of depth or channels). Throws `vita::io_error` when the
-/// file is missing or unreadable, or its element type is not `T` (uint8 or uint16).
+/// Reads `path` unchanged (no conversion of depth or channels). Throws `vita::corrupt_file_error`
+/// when its bytes do not decode, `vita::io_error` when it is missing or its element type is not
+/// `T` (uint8 or uint16).
 template <class T>
 raster<T> read_image(const std::string& path)
 {
     const ::cv::Mat m = detail::imread_bounded(path, ::cv::IMREAD_UNCHANGED, "image");
-    if (m.empty())
-        throw corrupt_file_error("cannot read image '" + path + "' (not an image format OpenCV decodes, or corrupt)");
     if (m.depth() != detail::cv_depth<T>())
         throw io_error("image '" + path + "' holds " + detail::depth_name(m.depth()) + " values; expected " +
                        detail::depth_name(detail::cv_depth<T>()));

@@ -126,8 +126,6 @@ inline geometry::image<std::uint8_t> read_traversable(const std::string& path,
         ids.values = std::move(a.values);
     } else {
         const ::cv::Mat m = detail::imread_bounded(path, ::cv::IMREAD_UNCHANGED, "label mask");
-        if (m.empty())
-            throw corrupt_file_error("cannot read label mask '" + path + "' (not an image format OpenCV decodes, or corrupt)");
         if (m.channels() != 1 || (m.depth() != CV_8U && m.depth() != CV_16U))
             throw io_error("label mask '" + path + "' must be a 1-channel 8- or 16-bit image");
         ::cv::Mat wide;
