@@ -34,7 +34,7 @@ public:
     sample load(std::size_t i) const override
     {
         if (i == fail_at_)
-            throw vita::argument_error("cannot decode image 'm/" + std::to_string(i) + ".png'");
+            throw vita::corrupt_file_error("cannot read image 'm/" + std::to_string(i) + ".png'");
         if (i % 3 == 0)  // slow samples: batches holding them finish after later ones
             std::this_thread::sleep_for(std::chrono::milliseconds(4));
         sample s;
@@ -168,7 +168,8 @@ TEST_CASE("A worker's exception reaches next() at its batch", "[dataset][loader]
         l.start_epoch(0);
         for (int k = 0; k < 3; ++k)
             CHECK(l.next());  // samples 0–5
-        CHECK_THROWS_WITH(l.next(), Catch::Matchers::Contains("m/7.png"));  // batch 3 holds sample 7
+        CHECK_THROWS_MATCHES(l.next(), vita::corrupt_file_error,  // batch 3 holds sample 7; its type is kept
+                             Catch::Matchers::Message("vita: cannot read image 'm/7.png'"));
         l.start_epoch(1, 4);  // a new epoch after the failure works
         CHECK(l.next());
     }

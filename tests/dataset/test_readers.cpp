@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include <vita/data/dataset.hpp>
 #include <vita/data/folder.hpp>
@@ -13,6 +15,7 @@
 #include <vita/data/synth_split.hpp>
 
 #include "fixtures.hpp"
+#include "support/errors.hpp"
 #include "support/png.hpp"
 
 namespace fs = std::filesystem;
@@ -143,7 +146,8 @@ TEST_CASE("Broken trees fail up front with an error naming the file", "[dataset]
         const auto root = make_folder("broken_image", 2);
         vita::test::write_text(root / "images" / "img1.png", "\x89PNG garbage, not an image");
         const auto d = open_folder(root, binary_depth());
-        CHECK_THROWS_WITH(validate(*d, false), Contains("cannot decode image") && Contains("images/img1.png"));
+        CHECK(vita::test::throws_exactly<vita::corrupt_file_error>([&] { validate(*d, false); }));
+        CHECK_THROWS_WITH(validate(*d, false), Contains("cannot read image") && Contains("images/img1.png"));
     }
     SECTION("a label of another size")
     {
@@ -191,6 +195,80 @@ TEST_CASE("Broken trees fail up front with an error naming the file", "[dataset]
                           Contains("images folder") && Contains("does not exist"));
     }
 }
+
+TEST_CASE("A sample's corrupt file is a corrupt_file_error and a vanished one an io_error, naming the file",
+          "[dataset][folder][read][errors]")
+{
+    const auto truncate_to_half = [](const fs::path& file) {
+        std::ifstream in(file, std::ios::binary);
+        const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+        in.close();
+        vita::test::write_text(file, bytes.substr(0, bytes.size() / 2));
+    };
+    const auto load_1 = [](const fs::path& root) { return [d = open_folder(root, binary_depth())] { (void)d->load(1); }; };
+    SECTION("a truncated PNG image")
+    {
+        const auto root = make_folder("corrupt_image", 2);
+        truncate_to_half(root / "images" / "img1.png");
+        const auto load = load_1(root);
+        CHECK(vita::test::throws_exactly<vita::corrupt_file_error>(load));
+        CHECK_THROWS_WITH(load(), "vita: cannot read image '" + (root / "images" / "img1.png").string() +
+                                      "' (not an image format OpenCV decodes, or corrupt)");
+    }
+    SECTION("a truncated PNG label")
+    {
+        const auto root = make_folder("corrupt_label", 2);
+        truncate_to_half(root / "labels" / "img1.png");
+        const auto load = load_1(root);
+        CHECK(vita::test::throws_exactly<vita::corrupt_file_error>(load));
+        CHECK_THROWS_WITH(load(), Contains("cannot read label '" + (root / "labels" / "img1.png").string() + "'"));
+    }
+    SECTION("a corrupt .npy depth map")
+    {
+        const auto root = make_folder("corrupt_npy", 2);
+        fs::remove(root / "depth" / "img1.png");
+        vita::test::write_text(root / "depth" / "img1.npy", "not a numpy file");
+        const auto load = load_1(root);
+        REQUIRE_THROWS_AS(load(), vita::corrupt_file_error);
+        CHECK(vita::test::throws_exactly<vita::corrupt_file_error>(load));
+        CHECK_THROWS_WITH(load(), "vita: '" + (root / "depth" / "img1.npy").string() + "' is not a .npy file (bad magic)");
+    }
+    SECTION("a truncated .npy depth map")
+    {
+        const auto root = make_folder("truncated_npy", 2);
+        fs::remove(root / "depth" / "img1.png");
+        vita::test::write_npy(root / "depth" / "img1.npy", cv::Mat(6, 5, CV_32FC1, cv::Scalar(2.0f)));
+        truncate_to_half(root / "depth" / "img1.npy");
+        const auto load = load_1(root);
+        CHECK(vita::test::throws_exactly<vita::corrupt_file_error>(load));
+        CHECK_THROWS_WITH(load(), Contains((root / "depth" / "img1.npy").string() + "' is truncated"));
+    }
+    SECTION("a partner file removed after the dataset was opened")
+    {
+        const auto root = make_folder("vanished_partner", 2);
+        const auto load = load_1(root);
+        fs::remove(root / "labels" / "img1.png");
+        REQUIRE_THROWS_AS(load(), vita::io_error);
+        CHECK(vita::test::throws_exactly<vita::io_error>(load));
+        CHECK_THROWS_WITH(load(), "vita: cannot open label '" + (root / "labels" / "img1.png").string() + "': no such file");
+    }
+    SECTION("a depth map removed after the dataset was opened")
+    {
+        const auto root = make_folder("vanished_depth", 2);
+        const auto load = load_1(root);
+        fs::remove(root / "depth" / "img1.png");
+        CHECK(vita::test::throws_exactly<vita::io_error>(load));
+        CHECK_THROWS_WITH(load(), Contains("cannot open depth map '" + (root / "depth" / "img1.png").string() + "'"));
+    }
+    SECTION("a label that decodes but has 3 channels stays an argument_error")
+    {
+        const auto root = make_folder("colour_label", 2);
+        vita::test::write_png(root / "labels" / "img1.png", vita::test::colourful(6, 5));
+        const auto load = load_1(root);
+        CHECK(vita::test::throws_exactly<vita::argument_error>(load));
+        CHECK_THROWS_WITH(load(), Contains((root / "labels" / "img1.png").string() + "' has 3 channels"));
+    }
+}
 #endif
 
 // Inputs of the fuzzing campaign (docs/fuzzing.md, "Findings"): see tests/geometry/test_pseudo_label_files.cpp.
@@ -199,11 +277,12 @@ TEST_CASE("read_rgb, read_raw_label and read_depth refuse a PNG that declares mo
 {
     const auto path = (std::filesystem::temp_directory_path() / "vita_test_readers_big.png").string();
     std::ofstream(path, std::ios::binary) << vita::test::png_declaring(30000, 30000, 16, 0, std::string(10, '\0'));
-    CHECK_THROWS_MATCHES(vita::data::read_raw_label(path), vita::argument_error,
-                         Catch::Matchers::Message("vita: cannot decode label '" + path + "': its header declares 30000 "
+    CHECK_THROWS_MATCHES(vita::data::read_raw_label(path), vita::corrupt_file_error,
+                         Catch::Matchers::Message("vita: cannot read label '" + path + "': its header declares 30000 "
                                                   "x 30000 pixels (1800030000 bytes of image data) but a PNG of 67 "
                                                   "bytes holds at most 1032 times its size"));
-    CHECK_THROWS_AS(vita::data::read_rgb(path), vita::argument_error);
-    CHECK_THROWS_WITH(vita::data::read_depth(path, 0.001), Catch::Matchers::Contains("cannot decode depth map '" + path));
+    CHECK(vita::test::throws_exactly<vita::corrupt_file_error>([&] { vita::data::read_rgb(path); }));
+    CHECK(vita::test::throws_exactly<vita::corrupt_file_error>([&] { vita::data::read_depth(path, 0.001); }));
+    CHECK_THROWS_WITH(vita::data::read_depth(path, 0.001), Catch::Matchers::Contains("cannot read depth map '" + path));
     std::filesystem::remove(path);
 }

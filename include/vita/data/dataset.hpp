@@ -52,14 +52,17 @@ public:
     /// What the teacher depth holds; none when the dataset has no teacher depth.
     virtual std::optional<geometry::depth_kind> depth_kind() const = 0;
     /// Decodes sample `i`: image, label, depth (when it has one) and attached pseudo-labels.
-    /// Thread-safe. Throws `vita::argument_error` naming the file that is missing or broken.
+    /// Thread-safe. Throws, naming the file, `vita::io_error` for a missing one,
+    /// `vita::corrupt_file_error` for one whose bytes do not decode and `vita::argument_error` for
+    /// content that does not fit (a size, a label value); see data/read.hpp.
     virtual sample load(std::size_t i) const = 0;
 };
 
 /// Opens every sample of `d` once: the image and label decode, their sizes agree, every label
 /// value is mapped by the encoding, ids are unique and, when `need_depth`, every sample has a
-/// readable depth map of the image's size. Throws `vita::argument_error` naming the file (an
-/// empty dataset: naming the dataset). `progress` is called after each sample.
+/// readable depth map of the image's size. Throws `load`'s errors, which name the file, and
+/// `vita::argument_error` for an empty dataset, a repeated id or a missing depth map (naming the
+/// dataset or the image). `progress` is called after each sample.
 inline void validate(const dataset& d, bool need_depth, const progress_callback& progress = {})
 {
     const std::size_t n = d.size();

@@ -3,6 +3,10 @@
 /// A dataset of listed files: the common base of the readers. A reader lists the files of every
 /// sample (image, label, optional depth) and names the label encoding and depth kind; loading
 /// decodes them (`read.hpp`), checks that the maps have the image's size and encodes the label.
+/// A listed file that is gone is a `vita::io_error` and one whose bytes do not decode a
+/// `vita::corrupt_file_error` (both `std::runtime_error`s); maps of another size than their
+/// image, and label values the encoding does not map, are `vita::argument_error`s. Each names the
+/// file.
 ///
 /// @code
 /// auto d = std::make_unique<vita::data::file_dataset>("val", files, vita::data::label_encoding::binary_0_255(),
@@ -23,8 +27,8 @@
 
 namespace vita::data {
 
-/// Reads the raw label of a file (1-channel 8/16-bit) for a `label_encoding`; throws
-/// `argument_error` naming the file.
+/// Reads the raw label of a file (1-channel 8/16-bit) for a `label_encoding`; throws, naming the
+/// file, as `read_raw_label` does (`corrupt_file_error`, `io_error`, `argument_error`).
 using raw_label_reader = std::function<::cv::Mat(const std::filesystem::path&)>;
 
 /// A dataset over a list of `sample_files`.

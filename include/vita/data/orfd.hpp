@@ -25,6 +25,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <vita/cv/image_io.hpp>
 #include <vita/data/file_dataset.hpp>
 #include <vita/data/listing.hpp>
 
@@ -36,7 +37,7 @@ inline constexpr int orfd_traversable_blue = 200;
 /// ORFD's colour mask in `file` as 0/255 (255 where blue > 200).
 inline ::cv::Mat read_orfd_label(const std::filesystem::path& file)
 {
-    const ::cv::Mat bgr = detail::imread_checked(file, ::cv::IMREAD_COLOR, "label");
+    const ::cv::Mat bgr = cv::detail::imread_bounded(file.string(), ::cv::IMREAD_COLOR, "label");
     ::cv::Mat out(bgr.rows, bgr.cols, CV_8UC1);
     for (int r = 0; r < bgr.rows; ++r)
         for (int c = 0; c < bgr.cols; ++c)

@@ -227,7 +227,8 @@ public:
     }
 
     /// Fills `s.slope` and `s.elevation` (CV_32FC1, NaN where not valid) from the entry of `s.id`.
-    /// Throws `argument_error` when the entry is missing or does not match the image's size.
+    /// Throws `argument_error` when the entry is missing or does not match the image's size, and
+    /// the readers' `corrupt_file_error` or `io_error` for a file of the entry that does not read.
     void attach(sample& s) const
     {
         const auto f = files_of(s.id);
@@ -252,12 +253,7 @@ public:
 private:
     ::cv::Mat read_risk(const std::string& file, const sample& s) const
     {
-        io::npy_array<float> a;
-        try {
-            a = io::read_npy<float>(file);
-        } catch (const std::exception& e) {
-            throw argument_error("cannot read '" + file + "': " + e.what());
-        }
+        const io::npy_array<float> a = io::read_npy<float>(file);
         if (a.shape.size() != 2 || a.shape[0] != s.image.rows || a.shape[1] != s.image.cols)
             throw argument_error("'" + file + "' has shape " + to_string(a.shape) + " but sample '" + s.id + "' is " +
                                  std::to_string(s.image.rows) + " x " + std::to_string(s.image.cols));

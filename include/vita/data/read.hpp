@@ -1,7 +1,20 @@
 #pragma once
 /// @file
 /// Decoding the files of a sample into the maps of `sample`: RGB image, raw label, depth. Every
-/// failure is a `vita::argument_error` that names the file and what was expected.
+/// failure names the file; its type says whose fault it is (vita/core/error.hpp):
+/// - `vita::corrupt_file_error` (a `vita::io_error`): the bytes are not a valid file of their
+///   format: an image or label that does not decode (truncated, not an image), a PNG whose header
+///   declares more pixels than it holds, a `.npy` depth map with a bad magic or header or
+///   truncated data;
+/// - `vita::io_error`: the file is missing, or of a kind the readers do not take (a `.npy` in
+///   Fortran order or of an element type `io::read_npy` does not convert, an image over OpenCV's
+///   pixel limit);
+/// - `vita::argument_error`: the file decodes but its content is not what a sample needs (a label
+///   that is not 1-channel 8/16-bit, a depth PNG that is not 16-bit, a depth array that is not
+///   (H, W)), or `depth_scale` is not > 0.
+///
+/// The first two are `std::runtime_error`s, not `vita::error`s: a `catch (const vita::argument_error&)`
+/// does not catch a missing or corrupt file; `catch (const vita::io_error&)` catches both.
 ///
 /// Depth: float `.npy` (H, W) as stored (NaN = missing), or a 1-channel 16-bit PNG whose value
 /// × `depth_scale` is the depth and whose 0 means missing (read as NaN).
@@ -27,33 +40,10 @@
 
 namespace vita::data {
 
-namespace detail {
-
-/// `cv::imread(file, flags)`, or an `argument_error` naming `what` and the file.
-inline ::cv::Mat imread_checked(const std::filesystem::path& file, int flags, const char* what)
-{
-    if (!std::filesystem::is_regular_file(file))
-        throw argument_error(std::string("cannot open ") + what + " '" + file.string() + "': no such file");
-    if (const auto problem = cv::detail::png_size_problem(file.string()); !problem.empty())
-        throw argument_error(std::string("cannot decode ") + what + " '" + file.string() + "': " + problem);
-    ::cv::Mat m;
-    try {
-        m = ::cv::imread(file.string(), flags);
-    } catch (const ::cv::Exception& e) {
-        throw argument_error(std::string("cannot decode ") + what + " '" + file.string() + "': " + e.what());
-    }
-    if (m.empty())
-        throw argument_error(std::string("cannot decode ") + what + " '" + file.string() +
-                             "' (not an image format OpenCV reads, or corrupt)");
-    return m;
-}
-
-}  // namespace detail
-
 /// The 8-bit RGB image (CV_8UC3) in `file`; grey and 16-bit images are converted by OpenCV.
 inline ::cv::Mat read_rgb(const std::filesystem::path& file)
 {
-    ::cv::Mat bgr = detail::imread_checked(file, ::cv::IMREAD_COLOR, "image");
+    ::cv::Mat bgr = cv::detail::imread_bounded(file.string(), ::cv::IMREAD_COLOR, "image");
     ::cv::Mat rgb;
     ::cv::cvtColor(bgr, rgb, ::cv::COLOR_BGR2RGB);
     return rgb;
@@ -62,7 +52,7 @@ inline ::cv::Mat read_rgb(const std::filesystem::path& file)
 /// The raw label in `file`, unchanged: a 1-channel 8- or 16-bit image.
 inline ::cv::Mat read_raw_label(const std::filesystem::path& file)
 {
-    ::cv::Mat m = detail::imread_checked(file, ::cv::IMREAD_UNCHANGED, "label");
+    ::cv::Mat m = cv::detail::imread_bounded(file.string(), ::cv::IMREAD_UNCHANGED, "label");
     if (m.channels() != 1 || (m.depth() != CV_8U && m.depth() != CV_16U))
         throw argument_error("label '" + file.string() + "' has " + std::to_string(m.channels()) +
                              " channels; expected a 1-channel 8- or 16-bit image of label values");
@@ -75,19 +65,14 @@ inline ::cv::Mat read_depth(const std::filesystem::path& file, double depth_scal
     if (!(depth_scale > 0) || !std::isfinite(depth_scale))
         throw argument_error("argument 'depth_scale' is " + std::to_string(depth_scale) + " but must be > 0");
     if (file.extension() == ".npy") {
-        io::npy_array<float> a;
-        try {
-            a = io::read_npy<float>(file.string());
-        } catch (const std::exception& e) {
-            throw argument_error("cannot read depth map '" + file.string() + "': " + e.what());
-        }
+        const io::npy_array<float> a = io::read_npy<float>(file.string());
         if (a.shape.size() != 2 || a.shape[0] <= 0 || a.shape[1] <= 0)
             throw argument_error("depth map '" + file.string() + "' has shape " + to_string(a.shape) + "; expected (H, W)");
         ::cv::Mat out(static_cast<int>(a.shape[0]), static_cast<int>(a.shape[1]), CV_32FC1);
         std::copy(a.values.begin(), a.values.end(), out.ptr<float>(0));
         return out;
     }
-    const ::cv::Mat png = detail::imread_checked(file, ::cv::IMREAD_UNCHANGED, "depth map");
+    const ::cv::Mat png = cv::detail::imread_bounded(file.string(), ::cv::IMREAD_UNCHANGED, "depth map");
     if (png.channels() != 1 || png.depth() != CV_16U)
         throw argument_error("depth map '" + file.string() + "' must be a float .npy or a 1-channel 16-bit PNG");
     ::cv::Mat out(png.rows, png.cols, CV_32FC1);
