@@ -10,6 +10,7 @@
 #include <vita/data/synth_split.hpp>
 
 #include "fixtures.hpp"
+#include "support/errors.hpp"
 
 namespace fs = std::filesystem;
 using namespace vita::data;
@@ -119,6 +120,13 @@ TEST_CASE("pseudo_label_cache computes paper_pseudo_labeler's values, reuses the
     sample v = val->load(0);
     CHECK_THROWS_WITH(cache.attach(v), Contains("no entry for sample '" + v.id + "'"));
     CHECK_THROWS_WITH(pseudo_label_cache(root / "nowhere").check_settings(kind), Contains("no settings.json"));
+
+    // an entry whose file is corrupt: the .npy reader's own error, naming the file
+    sample broken = train->load(2);
+    const auto slope = cache.files_of(broken.id)[0];
+    vita::test::write_text(slope, "not a numpy file");
+    CHECK(vita::test::throws_exactly<vita::corrupt_file_error>([&] { cache.attach(broken); }));
+    CHECK_THROWS_WITH(cache.attach(broken), "vita: '" + slope + "' is not a .npy file (bad magic)");
 }
 
 TEST_CASE("The cache fits the ground to label 1 only: ignore (255) is not ground", "[dataset][pseudo_label_cache]")
