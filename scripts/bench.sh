@@ -6,6 +6,9 @@
 #
 # SECTION: geometry labeller postprocess losses synth corrupt sam2 vita training distributed
 # (default: all).
+# N (default 5) is the number of repetitions of every Google Benchmark row (the table gives their
+# median) and of rounds of the distributed runs. A repetition of `training` takes 3 steps of each of
+# 4 models (about 1.5 min on the 2-vCPU VM), of `sam2` 12 encoder passes, of `vita` 6 forwards.
 # DIR defaults to build/release (configured Release with LibTorch if it does not exist yet), the
 # results go to OUT (default: DIR/bench-results) as SECTION[-avx2].json, the machine and load
 # averages in machine.txt (appended to by each run) and the tables in summary.md.
@@ -25,7 +28,7 @@ while [ $# -gt 0 ]; do
         --build) build=$2; shift 2 ;;
         --out) out=$2; shift 2 ;;
         --reps) reps=$2; shift 2 ;;
-        -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,/^[^#]/{/^#/p}' "$0"; exit 0 ;;
         *) sections+=("$1"); shift ;;
     esac
 done
@@ -104,11 +107,12 @@ for s in "${sections[@]}"; do
                     --benchmark_min_time=0.5 --benchmark_filter='gaussian_noise|snow|fog|baseline'
             fi
             ;;
-        sam2) gbench sam2 "$build/bench/bench_torch_sam2" --benchmark_filter='threads:1' ;;
-        vita) gbench vita "$build/bench/bench_torch_vita" --benchmark_repetitions=4 \
-                  --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true ;;
-        training) gbench training "$build/bench/bench_torch_training" ;;
-        distributed) bash "$root/bench/distributed_scaling.sh" "$build" | tee "$out/distributed.txt" ;;
+        # the model rows time a fixed number of iterations each (bench/bench_torch_*.cpp); N repetitions
+        # of them, in random order for vita so that no row alone pays the first run's page faults
+        sam2) gbench sam2 "$build/bench/bench_torch_sam2" "${agg[@]}" --benchmark_filter='threads:1' ;;
+        vita) gbench vita "$build/bench/bench_torch_vita" "${agg[@]}" --benchmark_enable_random_interleaving=true ;;
+        training) gbench training "$build/bench/bench_torch_training" "${agg[@]}" ;;
+        distributed) bash "$root/bench/distributed_scaling.sh" "$build" "$reps" | tee "$out/distributed.txt" ;;
     esac
 done
 echo "load average after the last: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$out/machine.txt"
