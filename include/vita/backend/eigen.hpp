@@ -60,6 +60,12 @@ struct eigen
     /// the contract check (<vita/backend/contract.hpp>).
     static constexpr bool verified_contract = true;
 
+    /// Values are contiguous row-major host memory (`data()`): `lazy<eigen>` defers its
+    /// element-wise chains and evaluates them in one vectorised pass (<vita/backend/lazy.hpp>).
+    static constexpr bool host_contiguous = true;
+    template <class X>
+    static constexpr bool is_host_contiguous = true;
+
     template <class X>
     using scalar_type = detail::eigen_scalar_t<X>;
 
@@ -112,6 +118,15 @@ struct eigen
         tensor<scalar_type<X>, N> out(dims);
         std::transform(values.begin(), values.end(), out.data(), [](T v) { return static_cast<scalar_type<X>>(v); });
         return out;
+    }
+
+    /// An uninitialised tensor of `shape` (of rank N).
+    template <class T, int N>
+    static auto empty(const shape_t& shape)
+    {
+        std::array<Eigen::Index, static_cast<std::size_t>(N)> dims{};
+        std::copy(shape.begin(), shape.end(), dims.begin());
+        return tensor<T, N>(dims);
     }
 
     template <class X>
@@ -411,10 +426,8 @@ private:
         static_assert(N >= 1, "vita: cannot reduce a rank-0 tensor along an axis");
         using T = scalar_type<X>;
         const auto s = shape(x);
-        const int a = detail::normalize_axis(axis, s.size());
+        const int a = detail::check_reduction_axis(s, axis, r == reduction::max || r == reduction::min);
         const detail::axis_split sp(s, a);
-        if (sp.n == 0 && (r == reduction::max || r == reduction::min))
-            throw shape_error("reduction: axis " + std::to_string(a) + " of shape " + to_string(s) + " is empty");
         std::array<Eigen::Index, N - 1> dims{};
         for (int i = 0, j = 0; i < N; ++i)
             if (i != a)

@@ -26,6 +26,16 @@ inline int normalize_axis(int axis, std::size_t rank)
 }
 
 /// The operands of an element-wise primitive `what` have one shape.
+/// The normalised axis of a reduction of a tensor of shape `s` along `axis`; a maximum or minimum
+/// (`needs_values`) needs the axis to be non-empty.
+inline int check_reduction_axis(const shape_t& s, int axis, bool needs_values)
+{
+    const int a = normalize_axis(axis, s.size());
+    if (needs_values && s[static_cast<std::size_t>(a)] == 0)
+        throw shape_error("reduction: axis " + std::to_string(a) + " of shape " + to_string(s) + " is empty");
+    return a;
+}
+
 inline void check_operands(const shape_t& a, const shape_t& b, const char* what)
 {
     if (a != b)

@@ -35,6 +35,20 @@
 
 namespace vita::backend {
 
+namespace detail {
+
+/// True for xtensor containers and adaptors of row-major layout (contiguous host memory).
+template <class X, bool = std::is_base_of_v<xt::xcontainer<X>, X>>
+struct is_row_major_container : std::false_type
+{
+};
+template <class X>
+struct is_row_major_container<X, true> : std::bool_constant<X::static_layout == xt::layout_type::row_major>
+{
+};
+
+}  // namespace detail
+
 /// Primitives over xtensor expressions (see docs/backends.md for the contract).
 struct xtensor
 {
@@ -47,6 +61,20 @@ struct xtensor
 
     template <class T>
     using array = xt::xarray<T, xt::layout_type::row_major>;
+
+    /// Containers and adaptors of row-major layout are contiguous host memory (`data()`): on them
+    /// `lazy<xtensor>` defers its element-wise chains (<vita/backend/lazy.hpp>); other
+    /// expressions (xtensor's own lazy functions, strided views) are evaluated when wrapped.
+    static constexpr bool host_contiguous = true;
+    template <class X>
+    static constexpr bool is_host_contiguous = detail::is_row_major_container<X>::value;
+
+    /// An uninitialised array of `shape` (N: the rank where known at compile time; unused).
+    template <class T, int N>
+    static auto empty(const shape_t& shape)
+    {
+        return array<T>::from_shape(std::vector<std::size_t>(shape.begin(), shape.end()));
+    }
 
     // --- introspection and conversion ---------------------------------------------------------
 
