@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <vita/backend/backend.hpp>
+#include <vita/backend/lazy.hpp>
 #include <vita/backend/scalar.hpp>
 #include <vita/core/check.hpp>
 #include <vita/core/error.hpp>
@@ -103,12 +104,15 @@ struct postprocess
         detail::check_geometric(backend_for_t<Geometric>::shape(geometric_logits), B::shape(semantic_logits), axis);
         check_finite(geometric_logits, "geometric_logits");
 
-        auto m = uncertainty::moments_along(B::sigmoid(semantic_logits), axis);
+        // One lazy chain (<vita/backend/lazy.hpp>): on Eigen and xtensor a few vectorised passes.
+        auto m = uncertainty::moments_along(sigmoid(vita::lazy(semantic_logits)), axis);
         auto u = measure(m.mean, m.variance);
-        auto c = confidence(normalize(u));
-        const auto risk = B::sigmoid(geometric_logits);
-        auto t = fuse(c, m.mean, B::select(risk, axis, 0), B::select(risk, axis, 1));
-        return postprocess_result<decltype(m.mean)>{std::move(m.mean), std::move(u), std::move(c), std::move(t)};
+        using L = backend_for_t<decltype(u)>;
+        auto c = L::eval(confidence(normalize(u)));  // returned and read by T: evaluated once
+        const auto risk = sigmoid(vita::lazy(geometric_logits));
+        auto t = evaluate(fuse(c, m.mean, L::select(risk, axis, 0), L::select(risk, axis, 1)));
+        return postprocess_result<decltype(t)>{evaluate(std::move(m.mean)), evaluate(std::move(u)),
+                                               evaluate(std::move(c)), std::move(t)};
     }
 
     /// The fused two-pass post-processing over contiguous row-major host memory.

@@ -6,6 +6,7 @@
 #include <string>
 
 #include <vita/backend/backend.hpp>
+#include <vita/backend/lazy.hpp>
 #include <vita/core/check.hpp>
 #include <vita/core/error.hpp>
 #include <vita/core/shape.hpp>
@@ -39,13 +40,17 @@ inline int hypothesis_axis(const shape_t& s, const char* name)
 
 /// The two moments of probabilities `p` along `axis`, without checks (for a caller that checked
 /// its input, such as <vita/pipeline/postprocess.hpp>): the formula of `moments_of_probabilities`.
+/// `p` may be lazy (<vita/backend/lazy.hpp>), such as σ of the logits: it is evaluated once, and
+/// the moments are lazy values then, else values of p's backend.
 template <class P>
 auto moments_along(const P& p, int axis)
 {
-    using B = backend_for_t<P>;
-    auto mean = B::mean(p, axis);
-    auto variance = B::mean(B::square(B::sub(p, B::expand(mean, axis, p))), axis);
-    return hypothesis_moments<decltype(mean)>{std::move(mean), std::move(variance)};
+    using L = backend_for_t<decltype(vita::lazy(p))>;
+    const auto probabilities = L::eval(vita::lazy(p));  // read twice below: evaluated once
+    auto mean = L::mean(probabilities, axis);
+    auto variance = L::mean(square(probabilities - L::expand(mean, axis, probabilities)), axis);
+    return hypothesis_moments<decltype(like_input<P>(mean))>{like_input<P>(std::move(mean)),
+                                                              like_input<P>(std::move(variance))};
 }
 
 /// Mean and population variance over K hypothesis probabilities.
@@ -94,7 +99,9 @@ auto moments_of_logits(const Logits& logits)
     using B = backend_for_t<Logits>;
     const int axis = hypothesis_axis(B::shape(logits), "logits");
     check_finite(logits, "logits");
-    return moments_along(B::sigmoid(logits), axis);
+    auto m = moments_along(sigmoid(vita::lazy(logits)), axis);
+    return hypothesis_moments<decltype(like_input<Logits>(m.mean))>{like_input<Logits>(std::move(m.mean)),
+                                                                    like_input<Logits>(std::move(m.variance))};
 }
 
 }  // namespace vita::uncertainty
