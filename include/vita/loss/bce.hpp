@@ -3,6 +3,7 @@
 /// Sigmoid binary cross-entropy from logits.
 
 #include <vita/backend/backend.hpp>
+#include <vita/backend/lazy.hpp>
 #include <vita/loss/pixel_loss.hpp>
 
 namespace vita::loss {
@@ -27,18 +28,18 @@ struct bce_formula
 
     /// Element-wise loss for targets in {0, 1} of the logits' shape.
     template <class L, class Y>
-    auto pixelwise(const L& x, const Y& y) const
+    auto pixelwise(const L& logits, const Y& target) const
     {
-        using B = backend_for_t<L>;
-        return B::neg(B::add(B::mul(y, B::log_sigmoid(x)), B::mul(B::sub(1.0, y), B::log_sigmoid(B::neg(x)))));
+        const auto x = vita::lazy(logits);
+        const auto y = vita::lazy(target);
+        return like_input<L>(-(y * log_sigmoid(x) + (1.0 - y) * log_sigmoid(-x)));
     }
 
     /// d pixelwise / d x.
     template <class L, class Y>
-    auto pixelwise_grad(const L& x, const Y& y) const
+    auto pixelwise_grad(const L& logits, const Y& target) const
     {
-        using B = backend_for_t<L>;
-        return B::sub(B::sigmoid(x), y);
+        return like_input<L>(sigmoid(vita::lazy(logits)) - vita::lazy(target));
     }
 };
 

@@ -3,6 +3,7 @@
 /// Sigmoid focal loss from logits (Lin et al., 2017), in torchvision's convention.
 
 #include <vita/backend/backend.hpp>
+#include <vita/backend/lazy.hpp>
 #include <vita/core/check.hpp>
 #include <vita/loss/pixel_loss.hpp>
 
@@ -50,45 +51,41 @@ struct focal_formula
         check_at_least(gamma, 0.0, "gamma");
     }
 
+    // Written with the expression façade (<vita/backend/lazy.hpp>): on Eigen each map is one
+    // pass; the result is a value of the logits' backend.
     template <class L, class Y>
-    auto pixelwise(const L& x, const Y& y) const
+    auto pixelwise(const L& logits, const Y& target) const
     {
-        using B = backend_for_t<L>;
-        const auto z = signed_logit(x, y);
-        return B::mul(B::mul(class_weight(y), modulation(z)), B::neg(B::log_sigmoid(z)));
+        const auto x = vita::lazy(logits);
+        const auto y = vita::lazy(target);
+        const auto z = x * (y * 2.0 - 1.0);
+        return like_input<L>(class_weight(y) * modulation(z) * -log_sigmoid(z));
     }
 
     template <class L, class Y>
-    auto pixelwise_grad(const L& x, const Y& y) const
+    auto pixelwise_grad(const L& logits, const Y& target) const
     {
-        using B = backend_for_t<L>;
-        const auto sign = B::sub(B::mul(y, 2.0), 1.0);
-        const auto z = B::mul(x, sign);
-        const auto bracket = B::sub(B::mul(B::mul(B::sigmoid(z), B::log_sigmoid(z)), gamma), B::sigmoid(B::neg(z)));
-        return B::mul(B::mul(sign, class_weight(y)), B::mul(modulation(z), bracket));
+        const auto x = vita::lazy(logits);
+        const auto y = vita::lazy(target);
+        const auto sign = y * 2.0 - 1.0;
+        const auto z = x * sign;
+        const auto bracket = sigmoid(z) * log_sigmoid(z) * gamma - sigmoid(-z);
+        return like_input<L>((sign * class_weight(y)) * (modulation(z) * bracket));
     }
 
 private:
-    template <class L, class Y>
-    static auto signed_logit(const L& x, const Y& y)
-    {
-        using B = backend_for_t<L>;
-        return B::mul(x, B::sub(B::mul(y, 2.0), 1.0));
-    }
-
     /// (1 − p_t)^γ = exp(γ · log σ(−z)).
     template <class Z>
     auto modulation(const Z& z) const
     {
-        using B = backend_for_t<Z>;
-        return B::exp(B::mul(B::log_sigmoid(B::neg(z)), gamma));
+        return exp(log_sigmoid(-z) * gamma);
     }
 
+    /// α_t = α y + (1 − α)(1 − y), or 1 when balancing is off (α < 0).
     template <class Y>
     auto class_weight(const Y& y) const
     {
-        using B = backend_for_t<Y>;
-        return alpha < 0 ? B::full_like(y, 1.0) : B::add(B::mul(y, 2.0 * alpha - 1.0), 1.0 - alpha);
+        return alpha < 0 ? y * 0.0 + 1.0 : y * (2.0 * alpha - 1.0) + (1.0 - alpha);
     }
 };
 
