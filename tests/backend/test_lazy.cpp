@@ -92,7 +92,7 @@ TEMPLATE_TEST_CASE("lazy<eigen>: chains through expand, select and expand_traili
     const double tol = vita::test::tolerance<T>();
     // (B, K, H, W) with runs of 3·37 = 111 and 2·700 = 1400 values: inside and across the
     // evaluation's chunks of 512
-    for (const shape_t s : {shape_t{2, 3, 3, 37}, shape_t{2, 3, 2, 700}}) {
+    for (const shape_t& s : {shape_t{2, 3, 3, 37}, shape_t{2, 3, 2, 700}}) {
         const auto xe = make<T, 4>(s, -6, 6, 3);
         const auto x = vita::lazy(xe);
         for (int axis = 0; axis < 4; ++axis) {

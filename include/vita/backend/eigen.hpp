@@ -125,7 +125,8 @@ struct eigen
     static auto empty(const shape_t& shape)
     {
         std::array<Eigen::Index, static_cast<std::size_t>(N)> dims{};
-        std::copy(shape.begin(), shape.end(), dims.begin());
+        for (int i = 0; i < N; ++i)
+            dims[static_cast<std::size_t>(i)] = shape[static_cast<std::size_t>(i)];
         return tensor<T, N>(dims);
     }
 
