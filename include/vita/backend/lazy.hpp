@@ -740,6 +740,21 @@ auto lazy(const X& x)
         return backend::lazy<backend_for_t<X>>::wrap(x);
 }
 
+/// `x` as a lazy value where its backend defers element-wise chains (Eigen, xtensor containers),
+/// else `x` itself (a reference): what a generic algorithm that hands values to user-defined
+/// policies wraps its inputs with, so that a policy written for LibTorch (or any backend that does
+/// not defer) keeps receiving that backend's own values.
+template <class X>
+decltype(auto) lazy_where_deferred(const X& x)
+{
+    if constexpr (is_lazy_v<X>)
+        return X(x);
+    else if constexpr (backend::lazy<backend_for_t<X>>::deferred)
+        return backend::lazy<backend_for_t<X>>::wrap(x);
+    else
+        return (x);
+}
+
 /// The value of the underlying backend (a value that is not lazy is returned as it is).
 template <class X>
 auto evaluate(X&& x)

@@ -104,12 +104,14 @@ struct postprocess
         detail::check_geometric(backend_for_t<Geometric>::shape(geometric_logits), B::shape(semantic_logits), axis);
         check_finite(geometric_logits, "geometric_logits");
 
-        // One lazy chain (<vita/backend/lazy.hpp>): on Eigen and xtensor a few vectorised passes.
-        auto m = uncertainty::moments_along(sigmoid(vita::lazy(semantic_logits)), axis);
+        // One lazy chain where the backend defers (<vita/backend/lazy.hpp>: Eigen, xtensor), a few
+        // vectorised passes; elsewhere (LibTorch) the policies see the backend's own values.
+        const auto& semantic = vita::lazy_where_deferred(semantic_logits);
+        using L = backend_for_t<decltype(semantic)>;
+        auto m = uncertainty::moments_along(L::sigmoid(semantic), axis);
         auto u = measure(m.mean, m.variance);
-        using L = backend_for_t<decltype(u)>;
         auto c = L::eval(confidence(normalize(u)));  // returned and read by T: evaluated once
-        const auto risk = sigmoid(vita::lazy(geometric_logits));
+        const auto risk = L::sigmoid(vita::lazy_where_deferred(geometric_logits));
         auto t = evaluate(fuse(c, m.mean, L::select(risk, axis, 0), L::select(risk, axis, 1)));
         return postprocess_result<decltype(t)>{evaluate(std::move(m.mean)), evaluate(std::move(u)),
                                                evaluate(std::move(c)), std::move(t)};
