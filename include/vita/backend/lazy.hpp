@@ -152,9 +152,13 @@ VITA_LAZY_OP(mul, true)
 VITA_LAZY_OP(div, true)
 VITA_LAZY_OP(maximum, true)
 VITA_LAZY_OP(minimum, true)
+VITA_LAZY_OP(pow, false)
+VITA_LAZY_OP(greater, true)
+VITA_LAZY_OP(equal, true)
 #undef VITA_LAZY_OP
 
-/// Binary operations with a scalar on either side: `x ∘ s` (`scalar_right`) or `s ∘ x`.
+/// Operations with a scalar on either side: `x ∘ s` (`scalar_right`: also pow, greater and
+/// equal, whose parameter is that scalar) or `s ∘ x`.
 template <class Op, bool scalar_right>
 struct with_scalar
 {
@@ -172,16 +176,6 @@ struct with_scalar
     }
 };
 
-struct op_pow
-{
-    static constexpr bool deferrable = false;
-    double p;
-    template <int R>
-    static constexpr int rank = R;
-    template <class P, class X>
-    VITA_INLINE auto call(const X& x) const { return P::pow(x, p); }
-};
-
 struct op_clamp
 {
     static constexpr bool deferrable = true;
@@ -190,26 +184,6 @@ struct op_clamp
     static constexpr int rank = R;
     template <class P, class X>
     VITA_INLINE auto call(const X& x) const { return P::clamp(x, lo, hi); }
-};
-
-struct op_greater
-{
-    static constexpr bool deferrable = true;
-    double s;
-    template <int R>
-    static constexpr int rank = R;
-    template <class P, class X>
-    VITA_INLINE auto call(const X& x) const { return P::greater(x, s); }
-};
-
-struct op_equal
-{
-    static constexpr bool deferrable = true;
-    double s;
-    template <int R>
-    static constexpr int rank = R;
-    template <class P, class X>
-    VITA_INLINE auto call(const X& x) const { return P::equal(x, s); }
 };
 
 // The shape operations: output flat index → operand flat index, run by run.
@@ -471,10 +445,10 @@ struct lazy
     template <class V> static auto sigmoid(const V& x) { return apply(lazy_detail::op_sigmoid{}, x); }
     template <class V> static auto log_sigmoid(const V& x) { return apply(lazy_detail::op_log_sigmoid{}, x); }
     template <class V> static auto sign(const V& x) { return apply(lazy_detail::op_sign{}, x); }
-    template <class V> static auto pow(const V& x, double p) { return apply(lazy_detail::op_pow{p}, x); }
+    template <class V> static auto pow(const V& x, double p) { return apply(lazy_detail::with_scalar<lazy_detail::op_pow, true>{p}, x); }
     template <class V> static auto clamp(const V& x, double lo, double hi) { return apply(lazy_detail::op_clamp{lo, hi}, x); }
-    template <class V> static auto greater(const V& x, double s) { return apply(lazy_detail::op_greater{s}, x); }
-    template <class V> static auto equal(const V& x, double s) { return apply(lazy_detail::op_equal{s}, x); }
+    template <class V> static auto greater(const V& x, double s) { return apply(lazy_detail::with_scalar<lazy_detail::op_greater, true>{s}, x); }
+    template <class V> static auto equal(const V& x, double s) { return apply(lazy_detail::with_scalar<lazy_detail::op_equal, true>{s}, x); }
 
 #define VITA_LAZY_BINARY(name)                                                                                     \
     template <class A, class Bv, std::enable_if_t<!std::is_arithmetic_v<A> && !std::is_arithmetic_v<Bv>, int> = 0> \
