@@ -7,6 +7,12 @@
 /// for that `exp` and `sigmoid` use a branch-free exponential (Cephes' range reduction and
 /// polynomial, about 1 ulp) instead of the library call, which GCC does not vectorise without
 /// -ffast-math.
+///
+/// @code
+/// using V = vita::backend::lanes<float, 1>;
+/// for (std::size_t i = 0; i < n; ++i)  // vectorised across i (inside vita::isa::run: for the CPU)
+///     p[i] = vita::backend::lanes_backend::sigmoid(V{{logit[i]}}).v[0];
+/// @endcode
 
 #include <algorithm>
 #include <array>
