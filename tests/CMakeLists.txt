@@ -6,6 +6,39 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# vita_add_test_files(<program> <prefix> SOURCES <files> [PER_CASE <files>] [PROPERTIES <props>])
+# registers one CTest test per test file, "<prefix><folder>/<file stem>", which runs that file's
+# test cases in one process (Catch2's -#, the file-name tag "[#<stem>]"; stems must be unique;
+# hidden cases, tagged [.], are left to the scripts that run them by name),
+# instead of one test per test case: every start of a test program costs 0.7–1 s (LibTorch's ~290
+# libraries in Release, AddressSanitizer's set-up in the sanitized build), which was 430 of the
+# 500 CPU seconds of the sanitized ctest and 300 of the 336 of the Release core tests when each of
+# their ~500 test cases was a process. The files of PER_CASE get one test per test case
+# (catch_discover_tests): tests/core/test_isa.cpp, whose cases exit with 77 when this CPU lacks
+# their instruction set, so that CTest reports each such case as "Skipped".
+function(vita_add_test_files program prefix)
+  cmake_parse_arguments(arg "" "" "SOURCES;PER_CASE;PROPERTIES" ${ARGN})
+  set(stems)
+  foreach(source IN LISTS arg_SOURCES)
+    get_filename_component(stem ${source} NAME_WE)
+    if(stem IN_LIST stems)
+      message(FATAL_ERROR "vita: two test files of ${program} are named ${stem}.cpp; the per-file tests "
+                          "select cases by the file-name tag [#${stem}], so test file names must be unique")
+    endif()
+    list(APPEND stems ${stem})
+    file(RELATIVE_PATH name ${CMAKE_CURRENT_SOURCE_DIR} ${source})
+    string(REGEX REPLACE "\\.cpp$" "" name ${name})
+    list(FIND arg_PER_CASE ${name}.cpp per_case)
+    if(per_case GREATER -1)
+      catch_discover_tests(${program} TEST_SPEC "-#" "[#${stem}]~[.]" TEST_PREFIX "${prefix}${name}: "
+                           PROPERTIES ${arg_PROPERTIES})
+    else()
+      add_test(NAME "${prefix}${name}" COMMAND ${program} "-#" "[#${stem}]~[.]")
+      set_tests_properties("${prefix}${name}" PROPERTIES ${arg_PROPERTIES})
+    endif()
+  endforeach()
+endfunction()
+
 set(VITA_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 file(GLOB VITA_CORE_TEST_SOURCES CONFIGURE_DEPENDS
@@ -45,7 +78,8 @@ endif()
 vita_project_target(vita_tests)
 # A test case that cannot run on this machine (an instruction-set copy the CPU lacks) makes its
 # process exit with 77 (tests/support/isa.hpp), which CTest lists as "Skipped".
-catch_discover_tests(vita_tests TEST_PREFIX "core: " PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+vita_add_test_files(vita_tests "core: " SOURCES ${VITA_CORE_TEST_SOURCES} PER_CASE core/test_isa.cpp
+                    PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 if(VITA_HAS_TORCH)
   file(GLOB VITA_TORCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/nn/test_*.cpp)
@@ -61,7 +95,7 @@ if(VITA_HAS_TORCH)
     # Fewer, larger translation units: torch headers dominate the compile time.
     set_target_properties(vita_torch_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
     vita_project_target(vita_torch_tests)
-    catch_discover_tests(vita_torch_tests TEST_PREFIX "nn: " PROPERTIES TIMEOUT 900)
+    vita_add_test_files(vita_torch_tests "nn: " SOURCES ${VITA_TORCH_TEST_SOURCES} PROPERTIES TIMEOUT 900)
   endif()
 endif()
 

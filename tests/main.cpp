@@ -1,5 +1,6 @@
 // The one Catch2 main of every vita test program: prints the library versions and the seed, and at
-// the end which instruction-set copies ran and which this CPU could not run (support/isa.hpp).
+// the end which instruction-set copies ran and which this CPU could not run (support/isa.hpp); a
+// filtered run that selects no test case fails.
 #define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
 
@@ -40,14 +41,25 @@ int main(int argc, char* argv[])
     Catch::Session session;
     if (const int rc = session.applyCommandLine(argc, argv); rc != 0)
         return rc;
-    std::printf("vita %s | Eigen %d.%d.%d | xtensor %d.%d.%d", vita::version_string, EIGEN_WORLD_VERSION,
-                EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, XTENSOR_VERSION_MAJOR, XTENSOR_VERSION_MINOR,
-                XTENSOR_VERSION_PATCH);
+    // The banner would be read as a test name by catch_discover_tests, which parses the listing.
+    const auto& config = session.configData();
+    const bool listing = config.listTests || config.listTestNamesOnly || config.listTags || config.listReporters;
+    if (!listing) {
+        std::printf("vita %s | Eigen %d.%d.%d | xtensor %d.%d.%d", vita::version_string, EIGEN_WORLD_VERSION,
+                    EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, XTENSOR_VERSION_MAJOR, XTENSOR_VERSION_MINOR,
+                    XTENSOR_VERSION_PATCH);
 #ifdef VITA_WITH_TORCH
-    std::printf(" | LibTorch %s", TORCH_VERSION);
+        std::printf(" | LibTorch %s", TORCH_VERSION);
 #endif
-    std::printf(" | seed %u\n", vita::test::seed());
+        std::printf(" | seed %u\n", vita::test::seed());
+    }
     const int rc = session.run();
+    // CTest runs one test file per process (-# "[#<file>]", tests/CMakeLists.txt): a filter that
+    // selects nothing is a registration mistake, not a pass.
+    if (rc == 0 && !listing && test_cases == 0 && !config.testsOrTags.empty()) {
+        std::fprintf(stderr, "no test case matched the filter\n");
+        return 2;
+    }
     const auto& tally = vita::test::isa_record();
     for (const auto& [what, levels] : tally.ran)
         std::printf("instruction-set copies run for %s: %s\n", what.c_str(), vita::test::isa_list(levels).c_str());
