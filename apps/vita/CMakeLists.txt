@@ -1,44 +1,63 @@
 # The `vita` command-line program: one subcommand per apps/vita/cmd_<name>.cpp, which registers
-# itself (registry.hpp); those named cmd_torch_*.cpp need LibTorch.
+# itself (registry.hpp) and is listed in commands.hpp. The program itself holds no command and
+# links neither OpenCV nor LibTorch: the commands form modules, one per set of dependencies, that it
+# loads (dlopen) only when a command line names one of theirs, so that `vita --version`, `vita
+# --help` and a usage error start in milliseconds (docs/performance.md, "Start-up"):
+#   vita-opencv-commands.so  cmd_*.cpp but cmd_torch_*.cpp  vita::opencv (image I/O)
+#   vita-torch-commands.so   cmd_torch_*.cpp                 vita::torch and vita::opencv (with LibTorch)
+# The modules lie at the same path relative to the program in the build tree (bin/../lib/vita) as
+# installed; the program exports its symbols so that they share its registry of commands and its
+# argv (the re-execution of `vita train --nproc-per-node`).
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 if(NOT VITA_HAS_OPENCV)
   message(STATUS "vita: the command-line program needs OpenCV (image I/O); not built")
   return()
 endif()
-file(GLOB VITA_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-list(FILTER VITA_APP_SOURCES EXCLUDE REGEX "cmd_torch_")
-add_executable(vita_cli main.cpp ${VITA_APP_SOURCES})
-set_target_properties(vita_cli PROPERTIES OUTPUT_NAME vita RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-target_include_directories(vita_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# `vita data check` finds the shipped class remaps (data/remaps) of an uninstalled build here.
-target_compile_definitions(vita_cli PRIVATE VITA_APP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(vita_cli PRIVATE vita::vita vita::opencv CLI11::CLI11 nlohmann_json::nlohmann_json)
 find_package(Threads REQUIRED)
-target_link_libraries(vita_cli PRIVATE Threads::Threads)
-if(VITA_HAS_TORCH)
-  # The commands that need LibTorch (cmd_torch_*.cpp) form a module that `vita` loads (dlopen) only
-  # when one of them is named, so that the others start without LibTorch's ~150 libraries
-  # (docs/performance.md, "Start-up"). It lies at the same path relative to the program in the
-  # build tree (bin/../lib/vita) as installed; the program exports its symbols so that the module
-  # shares its registry of commands and its argv (the re-execution of `vita train --nproc-per-node`).
-  file(GLOB VITA_APP_TORCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_torch_*.cpp)
-  file(RELATIVE_PATH _vita_module_dir ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
-       ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/vita)
-  get_filename_component(_vita_module_build_dir ${PROJECT_BINARY_DIR}/bin/${_vita_module_dir} ABSOLUTE)
-  add_library(vita_torch_commands MODULE ${VITA_APP_TORCH_SOURCES})
-  set_target_properties(vita_torch_commands PROPERTIES OUTPUT_NAME vita-torch-commands PREFIX ""
+add_executable(vita_cli main.cpp)
+set_target_properties(vita_cli PROPERTIES OUTPUT_NAME vita RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin
+  ENABLE_EXPORTS ON)
+target_include_directories(vita_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vita_cli PRIVATE vita::vita CLI11::CLI11 ${CMAKE_DL_LIBS})
+vita_project_target(vita_cli)
+if(VITA_INSTALL)
+  install(TARGETS vita_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+file(RELATIVE_PATH _vita_module_dir ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/vita)
+get_filename_component(_vita_module_build_dir ${PROJECT_BINARY_DIR}/bin/${_vita_module_dir} ABSOLUTE)
+
+# vita_command_module(<target> <file name> <module> SOURCES <cmd_*.cpp>... LINK <targets>...): the
+# module <file name>.so of the commands that commands.hpp lists as module::<module>, which the
+# program finds through VITA_APP_<MODULE>_MODULE and which building the program builds.
+function(vita_command_module target file_name module)
+  cmake_parse_arguments(PARSE_ARGV 3 arg "" "" "SOURCES;LINK")
+  add_library(${target} MODULE ${arg_SOURCES})
+  set_target_properties(${target} PROPERTIES OUTPUT_NAME ${file_name} PREFIX "" SUFFIX ".so"
     LIBRARY_OUTPUT_DIRECTORY ${_vita_module_build_dir})
-  target_include_directories(vita_torch_commands PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  # `vita eval --dataset goose:…` finds the shipped class remaps (data/remaps) of an uninstalled build here.
-  target_compile_definitions(vita_torch_commands PRIVATE VITA_APP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(vita_torch_commands PRIVATE vita::torch vita::opencv CLI11::CLI11 nlohmann_json::nlohmann_json
-                        Threads::Threads)
-  set_target_properties(vita_cli PROPERTIES ENABLE_EXPORTS ON)
-  target_compile_definitions(vita_cli PRIVATE VITA_APP_TORCH_MODULE="${_vita_module_dir}/vita-torch-commands.so")
-  target_link_libraries(vita_cli PRIVATE ${CMAKE_DL_LIBS})
-  add_dependencies(vita_cli vita_torch_commands)  # building the program builds its torch commands
-  vita_project_target(vita_torch_commands)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # `vita data check` and `vita eval --dataset goose:…` find the shipped class remaps
+  # (data/remaps) of an uninstalled build here.
+  target_compile_definitions(${target} PRIVATE VITA_APP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${target} PRIVATE ${arg_LINK} CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+  vita_project_target(${target})
+  string(TOUPPER ${module} _module)
+  target_compile_definitions(vita_cli PRIVATE VITA_APP_${_module}_MODULE="${_vita_module_dir}/${file_name}.so")
+  add_dependencies(vita_cli ${target})
+  if(VITA_INSTALL)
+    install(TARGETS ${target} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/vita)
+  endif()
+endfunction()
+
+file(GLOB VITA_APP_OPENCV_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+list(FILTER VITA_APP_OPENCV_SOURCES EXCLUDE REGEX "cmd_torch_")
+vita_command_module(vita_opencv_commands vita-opencv-commands opencv SOURCES ${VITA_APP_OPENCV_SOURCES}
+                    LINK vita::opencv)
+if(VITA_HAS_TORCH)
+  file(GLOB VITA_APP_TORCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_torch_*.cpp)
+  vita_command_module(vita_torch_commands vita-torch-commands torch SOURCES ${VITA_APP_TORCH_SOURCES}
+                      LINK vita::torch vita::opencv)
   # `vita sam2 --config <file>` reads official SAM2 YAML configs when yaml-cpp is installed
   # (0.7 names its target yaml-cpp, 0.8 yaml-cpp::yaml-cpp).
   find_package(yaml-cpp QUIET)
@@ -50,13 +69,6 @@ if(VITA_HAS_TORCH)
     target_link_libraries(vita_torch_commands PRIVATE yaml-cpp)
     target_compile_definitions(vita_torch_commands PRIVATE VITA_APP_WITH_YAML=1)
     set(_vita_cli_yaml 1)
-  endif()
-endif()
-vita_project_target(vita_cli)
-if(VITA_INSTALL)
-  install(TARGETS vita_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  if(VITA_HAS_TORCH)
-    install(TARGETS vita_torch_commands LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/vita)
   endif()
 endif()
 
@@ -72,11 +84,9 @@ if(VITA_BUILD_TESTS)
   set(_work ${CMAKE_CURRENT_BINARY_DIR}/cli-test)
   add_test(NAME "cli: every subcommand has --help"
     COMMAND bash -c "set -e; ${_cli} --help; for c in corrupt data 'data check' pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2> $<$<BOOL:${VITA_HAS_TORCH}>:model> $<$<BOOL:${VITA_HAS_TORCH}>:infer> $<$<BOOL:${VITA_HAS_TORCH}>:train> $<$<BOOL:${VITA_HAS_TORCH}>:eval> $<$<BOOL:${VITA_HAS_TORCH}>:diversity>; do ${_cli} $c --help > /dev/null; done")
-  if(VITA_HAS_TORCH)
-    # LibTorch is loaded by the torch commands only (docs/performance.md, "Start-up")
-    add_test(NAME "cli: the program loads LibTorch only for a torch command"
-      COMMAND bash -c "set -e; ldd ${_cli} | grep -q libtorch && exit 1; LD_DEBUG=files ${_cli} --version 2> ${_work}-ld.log; grep -q 'file=.*libtorch' ${_work}-ld.log && exit 2; LD_DEBUG=files ${_cli} --help 2> ${_work}-ld.log > ${_work}-help.log; grep -q 'file=.*libtorch' ${_work}-ld.log && exit 3; grep -q 'train ' ${_work}-help.log; LD_DEBUG=files ${_cli} model --help 2> ${_work}-ld.log > /dev/null; grep -q 'file=.*vita-torch-commands.so' ${_work}-ld.log; grep -q 'file=.*libtorch' ${_work}-ld.log")
-  endif()
+  # OpenCV and LibTorch are loaded by the commands that need them only (docs/performance.md, "Start-up")
+  add_test(NAME "cli: the program loads OpenCV and LibTorch only for a command that needs them"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/loads_modules.sh ${_cli} ${_work}-loads $<BOOL:${VITA_HAS_TORCH}>)
   add_test(NAME "cli: usage errors exit with status 2 and one line on stderr"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/usage_errors.sh ${_cli} ${_work}-usage
             $<BOOL:${VITA_HAS_TORCH}> $<BOOL:${_vita_cli_yaml}>)

@@ -25,6 +25,7 @@
 #include <vita/cv/image_io.hpp>
 #include <vita/cv/panel.hpp>
 
+#include "commands.hpp"
 #include "corrupt_layout.hpp"
 #include "parallel.hpp"
 #include "progress.hpp"
@@ -254,12 +255,7 @@ void add_corrupt(CLI::App& parent)
 {
     auto args = std::make_shared<corrupt_args>();
     auto& a = *args;
-    auto* cmd = parent.add_subcommand(
-        "corrupt",
-        "The ImageNet-C corruption suite (Hendrycks & Dietterich, ICLR 2019; the paper's GOOSE-val-C, Sec. IV-A):\n"
-        "15 corruptions at severities 1-5 with the published parameters, written as OUT/<corruption>/<severity>/<relative path>\n"
-        "(JPEG and WebP inputs are written as PNG). Seeded per (image, corruption, severity): the same seed gives the same bytes\n"
-        "for any --threads. Resumable: outputs that exist are skipped. Formulas and differences: docs/corruptions.md.");
+    auto* cmd = parent.add_subcommand("corrupt", vita::app::command_description("corrupt"));
     cmd->add_option("--in", a.in_dir, "Folder of 8-bit images (searched recursively; 1, 3 or 4 channels, alpha dropped)")
         ->required()->check(CLI::ExistingDirectory);
     cmd->add_option("--out", a.out_dir, "Output folder (created)");

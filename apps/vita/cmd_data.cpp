@@ -22,6 +22,7 @@
 #include <vita/data/orfd.hpp>
 #include <vita/data/synth_split.hpp>
 
+#include "commands.hpp"
 #include "dataset_spec.hpp"
 #include "parallel.hpp"
 #include "progress.hpp"
@@ -172,7 +173,7 @@ void run_check(const check_args& a)
 
 void add_data(CLI::App& parent)
 {
-    auto* cmd = parent.add_subcommand("data", "Dataset tools (vita/data, docs/data.md)");
+    auto* cmd = parent.add_subcommand("data", vita::app::command_description("data"));
     cmd->require_subcommand(1);
     auto args = std::make_shared<check_args>();
     auto& a = *args;

@@ -26,6 +26,7 @@
 #include <vita/geometry/pseudo_labels.hpp>
 #include <vita/version.hpp>
 
+#include "commands.hpp"
 #include "parallel.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
@@ -317,12 +318,7 @@ void run_pseudo_labels(const pseudo_label_args& a)
 void add_pseudo_labels(CLI::App& parent)
 {
     auto args = std::make_shared<pseudo_label_args>();
-    auto* cmd = parent.add_subcommand(
-        "pseudo-labels",
-        "Geometric pseudo-labels (ViTA Sec. III-E): slope and elevation risk from depth maps and traversable masks.\n"
-        "Writes <stem>_slope, <stem>_elevation (.npy float32 or 16-bit PNG of risk*65535), <stem>_valid.png and,\n"
-        "with --preview, <stem>_preview.png. Resumable (existing outputs are skipped), sharded with --shard i/n.\n"
-        "Conventions and their reasons: docs/geometry.md.");
+    auto* cmd = parent.add_subcommand("pseudo-labels", vita::app::command_description("pseudo-labels"));
     auto& a = *args;
     cmd->add_option("--depth", a.depth_dir, "Folder of depth maps: float .npy (H, W) or 16-bit .png")
         ->required()->check(CLI::ExistingDirectory);

@@ -18,6 +18,7 @@
 #include <vita/synth/dataset.hpp>
 #include <vita/version.hpp>
 
+#include "commands.hpp"
 #include "parallel.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
@@ -298,8 +299,7 @@ void run_synth(synth_args& a)
 void add_synth(CLI::App& parent)
 {
     auto args = std::make_shared<synth_args>();
-    auto* cmd = parent.add_subcommand("synth", "Write a dataset of the procedural off-road world (images, labels, "
-                                               "annotators, evaluation labels, teacher depth, geometry truth)");
+    auto* cmd = parent.add_subcommand("synth", vita::app::command_description("synth"));
     cmd->option_defaults()->always_capture_default();
     auto& d = args->dataset;
     cmd->add_option("--out", args->out, "Output folder (created)")->required();

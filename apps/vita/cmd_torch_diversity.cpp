@@ -28,9 +28,9 @@
 #include <vita/uncertainty/moments.hpp>
 #include <vita/version.hpp>
 
+#include "commands.hpp"
 #include "registry.hpp"
 #include "tiles.hpp"
-#include "torch_commands.hpp"
 #include "training_data.hpp"
 
 namespace vita::app {
@@ -225,7 +225,7 @@ void diversity(const diversity_run& run)
 void add_diversity(CLI::App& parent)
 {
     auto run = std::make_shared<diversity_run>();
-    auto* cmd = parent.add_subcommand("diversity", torch_command_description("diversity"));
+    auto* cmd = parent.add_subcommand("diversity", command_description("diversity"));
     cmd->add_option("--model", run->models, "NAME=FILE, once per model (at least two; each with >= 2 semantic tokens)")
         ->required();
     cmd->add_option("--data", run->data.root, "the data folder (vita synth layout, or <split>/images,labels[,depth])")

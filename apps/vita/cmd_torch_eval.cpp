@@ -35,11 +35,11 @@
 #include <vita/nn/vita_model/checkpoint.hpp>
 #include <vita/version.hpp>
 
+#include "commands.hpp"
 #include "corrupt_layout.hpp"
 #include "dataset_spec.hpp"
 #include "registry.hpp"
 #include "tiles.hpp"
-#include "torch_commands.hpp"
 #include "training_data.hpp"
 
 namespace vita::app {
@@ -467,7 +467,7 @@ void evaluate(const eval_run& run)
 void add_eval(CLI::App& parent)
 {
     auto run = std::make_shared<eval_run>();
-    auto* cmd = parent.add_subcommand("eval", torch_command_description("eval"));
+    auto* cmd = parent.add_subcommand("eval", command_description("eval"));
     cmd->add_option("--model", run->model, "a ViTA model file or training checkpoint (RUN/best.pt)")
         ->required()
         ->check(CLI::ExistingFile);

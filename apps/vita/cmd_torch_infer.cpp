@@ -32,9 +32,9 @@
 #include <vita/io/npy.hpp>
 #include <vita/nn/sam2/transforms.hpp>
 
+#include "commands.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
-#include "torch_commands.hpp"
 
 namespace vita::app {
 namespace {
@@ -198,7 +198,7 @@ void infer(const infer_run& run)
 void add_infer(CLI::App& parent)
 {
     auto run = std::make_shared<infer_run>();
-    auto* cmd = parent.add_subcommand("infer", torch_command_description("infer"));
+    auto* cmd = parent.add_subcommand("infer", command_description("infer"));
     cmd->add_option("--model", run->model, "a ViTA model file (vita model init, or a trained one)")
         ->required()
         ->check(CLI::ExistingFile);

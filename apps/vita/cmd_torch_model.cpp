@@ -24,9 +24,9 @@
 #include <vita/nn/vita_model/vita_model.hpp>
 #include <vita/nn/checkpoint/load.hpp>
 
+#include "commands.hpp"
 #include "config_file.hpp"
 #include "registry.hpp"
-#include "torch_commands.hpp"
 
 namespace vita::app {
 namespace {
@@ -143,7 +143,7 @@ void add_config_options(CLI::App& cmd, model_run& run)
 
 void add_model(CLI::App& parent)
 {
-    auto* cmd = parent.add_subcommand("model", torch_command_description("model"));
+    auto* cmd = parent.add_subcommand("model", command_description("model"));
     cmd->require_subcommand(1);
 
     auto run_info = std::make_shared<model_run>();

@@ -29,8 +29,8 @@
 #include <vita/nn/sam2/transforms.hpp>
 #include <vita/nn/sam2/transforms_opencv.hpp>
 
+#include "commands.hpp"
 #include "registry.hpp"
-#include "torch_commands.hpp"
 #include "sam2_config.hpp"
 
 namespace vita::app {
@@ -265,7 +265,7 @@ void predict(const sam2_run& run, const predict_prompts& prompts)
 
 void add_sam2(CLI::App& parent)
 {
-    auto* cmd = parent.add_subcommand("sam2", torch_command_description("sam2"));
+    auto* cmd = parent.add_subcommand("sam2", command_description("sam2"));
     cmd->require_subcommand(1);
 
     auto run_encode = std::make_shared<sam2_run>();

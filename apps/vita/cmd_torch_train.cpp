@@ -46,10 +46,10 @@
 #include <vita/train/shard.hpp>
 #include <vita/version.hpp>
 
+#include "commands.hpp"
 #include "config_file.hpp"
 #include "launch.hpp"
 #include "registry.hpp"
-#include "torch_commands.hpp"
 #include "training_data.hpp"
 
 namespace vita::app {
@@ -448,7 +448,7 @@ void train(const train_run& run)
 void add_train(CLI::App& parent)
 {
     auto run = std::make_shared<train_run>();
-    auto* cmd = parent.add_subcommand("train", torch_command_description("train"));
+    auto* cmd = parent.add_subcommand("train", command_description("train"));
     cmd->footer(
         "Configuration keys: the model keys of `vita model info`, train.* (epochs 10, batch_size 4, accumulate 1, "
         "lr.encoder 1e-5, lr.decoder 5e-6, lr.geometric 5e-4, weight_decay 0.1, grad_clip 0.1, warmup_steps 0, "

@@ -1,10 +1,15 @@
-// vita: the command-line program of the vita toolkit. Subcommands register themselves
-// (see registry.hpp); `vita --help` lists them and `vita <command> --help` documents each.
-// Exit status: 0 on success, 1 when a command fails on its input (a vita:: error), 2 on a usage
-// error (one line on stderr); commands report a bad option value as a usage error by throwing
-// CLI::ValidationError. The commands that need LibTorch live in a module loaded only when one of
-// them is named (torch_commands.hpp), so that the others start fast.
+// vita: the command-line program of the vita toolkit. Its subcommands live in modules that it
+// loads (dlopen) only when a command line names one of them, so that `vita --version` and
+// `vita --help` start in milliseconds, without OpenCV or LibTorch (commands.hpp lists the
+// commands, their modules and descriptions; registry.hpp is how a module's commands register).
+// Exit status: 0 on success, 1 when a command fails on its input (a vita:: error) or its module
+// cannot be loaded, 2 on a usage error (one line on stderr); commands report a bad option value as
+// a usage error by throwing CLI::ValidationError.
+#include <dlfcn.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstddef>
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -18,14 +23,8 @@
 #include <vita/core/memory.hpp>
 #include <vita/version.hpp>
 
+#include "commands.hpp"
 #include "registry.hpp"
-
-#ifdef VITA_APP_TORCH_MODULE
-#include <dlfcn.h>
-#include <unistd.h>
-
-#include "torch_commands.hpp"
-#endif
 
 namespace {
 
@@ -44,38 +43,64 @@ std::string command_path(const CLI::App& app)
     return path;
 }
 
+/// The path of module `m`'s file relative to this program's folder (bin/../lib/vita, in the build
+/// tree as installed; set by CMakeLists.txt), or nullptr where this build has no such module.
+const char* module_file(vita::app::module m)
+{
+    switch (m) {
+    case vita::app::module::opencv:
+        return VITA_APP_OPENCV_MODULE;
+    case vita::app::module::torch:
 #ifdef VITA_APP_TORCH_MODULE
-/// Whether the command line names a torch command: its first argument that is not an option
-/// (the program's own options, --help and --version, take no value).
-bool names_torch_command(int argc, char** argv)
+        return VITA_APP_TORCH_MODULE;
+#else
+        return nullptr;  // built without LibTorch
+#endif
+    }
+    return nullptr;
+}
+
+/// The listed command that the command line names, if this build has its module: the first
+/// argument that is not an option (the program's own options, --help and --version, take no value).
+const vita::app::listed_command* named_command(int argc, char** argv)
 {
     for (int i = 1; i < argc; ++i)
         if (argv[i][0] != '-') {
-            const std::string name = argv[i];
-            return std::any_of(std::begin(vita::app::torch_commands), std::end(vita::app::torch_commands),
-                               [&](const auto& c) { return name == c.name; });
+            const vita::app::listed_command* c = vita::app::find_command(argv[i]);
+            return c && module_file(c->in) ? c : nullptr;
         }
-    return false;
+    return nullptr;
 }
 
-/// Loads the torch commands' module, whose registrars add its commands to the registry; it lies
-/// at VITA_APP_TORCH_MODULE relative to this program's folder.
-void load_torch_commands()
+/// Whether the registry holds the command `name`, that is whether its module is loaded.
+bool registered(const std::string& name)
+{
+    const auto& r = vita::app::registry();
+    return std::any_of(r.begin(), r.end(), [&](const auto& c) { return c.name == name; });
+}
+
+/// Loads module `m`, whose registrars add its commands to the registry, and checks that they are
+/// the commands that commands.hpp lists for it.
+void load_module(vita::app::module m)
 {
     std::string self(4096, '\0');
     const ssize_t n = readlink("/proc/self/exe", self.data(), self.size());
     if (n <= 0 || static_cast<std::size_t>(n) >= self.size())
-        throw std::runtime_error("cannot find this program's path (/proc/self/exe) to load its LibTorch commands");
+        throw std::runtime_error("cannot find this program's path (/proc/self/exe) to load its commands");
     self.resize(static_cast<std::size_t>(n));
-    const std::string path = self.substr(0, self.rfind('/') + 1) + VITA_APP_TORCH_MODULE;
+    const std::string path = self.substr(0, self.rfind('/') + 1) + module_file(m);
     if (!dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL))
-        throw std::runtime_error("cannot load the LibTorch commands '" + path + "': " + dlerror());
-    for (const auto& c : vita::app::torch_commands)
-        if (std::none_of(vita::app::registry().begin(), vita::app::registry().end(),
-                         [&](const auto& r) { return r.name == c.name; }))
+        throw std::runtime_error("cannot load the commands' module '" + path + "': " + dlerror());
+    for (const auto& c : vita::app::commands)
+        if (c.in == m && !registered(c.name))
             throw std::runtime_error("'" + path + "' does not register the command '" + c.name + "'");
+    for (const auto& c : vita::app::registry()) {
+        const vita::app::listed_command* listed = vita::app::find_command(c.name);
+        if (!listed || listed->in != m)
+            throw std::runtime_error("'" + path + "' registers the command '" + c.name +
+                                     "', which apps/vita/commands.hpp does not list for it");
+    }
 }
-#endif
 
 }  // namespace
 
@@ -86,26 +111,23 @@ int main(int argc, char** argv)
     CLI::App app{"vita: reliable traversability estimation from a single RGB image"};
     app.set_version_flag("--version", vita::version_string);
     app.require_subcommand(1);
-#ifdef VITA_APP_TORCH_MODULE
-    const bool torch = names_torch_command(argc, argv);
-    if (torch)
+    if (const vita::app::listed_command* named = named_command(argc, argv))
         try {
-            load_torch_commands();
+            load_module(named->in);
         } catch (const std::exception& e) {
             std::fprintf(stderr, "vita: error: %s\n", e.what());
             return 1;
         }
-#endif
-    std::vector<std::pair<std::string, std::function<void(CLI::App&)>>> commands;
+    // The loaded module's commands, and the others from the table, for --help to list: a command
+    // line that names one of them loads its module instead.
+    std::vector<std::pair<std::string, std::function<void(CLI::App&)>>> subcommands;
     for (const auto& c : vita::app::registry())
-        commands.emplace_back(c.name, c.add);
-#ifdef VITA_APP_TORCH_MODULE
-    if (!torch)  // listed by --help; a command line that names one loads the module instead
-        for (const auto& c : vita::app::torch_commands)
-            commands.emplace_back(c.name, [&c](CLI::App& parent) { parent.add_subcommand(c.name, c.description); });
-#endif
-    std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& c : commands)
+        subcommands.emplace_back(c.name, c.add);
+    for (const auto& c : vita::app::commands)
+        if (module_file(c.in) && !registered(c.name))
+            subcommands.emplace_back(c.name, [&c](CLI::App& parent) { parent.add_subcommand(c.name, c.description); });
+    std::sort(subcommands.begin(), subcommands.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& c : subcommands)
         c.second(app);
     try {
         app.parse(argc, argv);

@@ -1,7 +1,9 @@
 #pragma once
 // Registration of the `vita` subcommands. Each cmd_<name>.cpp registers itself with
 //   static const vita::app::registrar reg{"name", &add_name};
-// so that adding a subcommand touches no other file. main() adds them in name order.
+// when its module is loaded; a new subcommand adds its file and its line in commands.hpp. The
+// registry lives in the program, which exports its symbols, so that every module registers into
+// the same one; main() adds the commands in name order.
 #include <algorithm>
 #include <string>
 #include <vector>
