@@ -1,7 +1,12 @@
 // The SAM2 image encoder against the official implementation (golden tensors), and its input checks.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <torch/torch.h>
 
@@ -75,6 +80,69 @@ TEST_CASE("encode_image gives the official high-res features and image embedding
     CHECK(max_abs_diff(f.high_res_feats[0], golden()["image.high_res0"]) <= sam2_tolerance);
     CHECK(max_abs_diff(f.high_res_feats[1], golden()["image.high_res1"]) <= sam2_tolerance);
     CHECK(max_abs_diff(f.image_embed, golden()["image.image_embed"]) <= sam2_tolerance);
+}
+
+TEST_CASE("the inference kernels of the encoder compute what their plain LibTorch forms do", "[nn][sam2]")
+{
+    torch::manual_seed(3);
+    SECTION("detail::linear: oneDNN's 1x1 convolution at and above 256 rows, torch::linear below")
+    {
+        if (!at::hasMKLDNN())
+            WARN("this LibTorch has no oneDNN: both sides are torch::linear");
+        for (const bool bias : {true, false}) {
+            torch::nn::Linear layer(torch::nn::LinearOptions(40, 24).bias(bias));
+            for (const std::int64_t rows : {7, 255, 256, 300}) {
+                CAPTURE(bias, rows);
+                const auto x = torch::randn({1, rows, 40});
+                const auto expected = torch::linear(x, layer->weight, bias ? layer->bias : torch::Tensor());
+                torch::NoGradGuard no_grad;
+                const auto y = vita::nn::sam2::detail::linear(layer, x);
+                REQUIRE(y.sizes() == expected.sizes());
+                CHECK(max_abs_diff(y, expected) <= 1e-5);
+                // a non-contiguous input (a transposed view) gives the same
+                const auto xt = x[0].t().contiguous().t().unsqueeze(0);
+                CHECK(max_abs_diff(vita::nn::sam2::detail::linear(layer, xt), expected) <= 1e-5);
+            }
+        }
+    }
+    SECTION("detail::attention: oneDNN's grouped convolutions from 64 queries and 64 keys, batched matmuls below")
+    {
+        const auto plain = [](const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v) {
+            const auto p = torch::softmax(torch::matmul(q, k.transpose(-2, -1)) / std::sqrt(double(q.size(-1))), -1);
+            return torch::matmul(p, v);
+        };
+        for (const auto& [lq, lk] : {std::pair<std::int64_t, std::int64_t>{64, 64}, {100, 70}, {80, 20}, {16, 64}}) {
+            CAPTURE(lq, lk);
+            const auto q = torch::randn({2, 3, lq, 8}), k = torch::randn({2, 3, lk, 8}), v = torch::randn({2, 3, lk, 8});
+            const auto expected = plain(q, k, v);
+            torch::NoGradGuard no_grad;
+            const auto y = vita::nn::sam2::detail::attention(q, k, v);
+            REQUIRE(y.sizes() == expected.sizes());
+            CHECK(max_abs_diff(y, expected) <= 1e-5);
+            // strided inputs (slices of a packed tensor, as Hiera's q, k and v are) give the same
+            const auto m = std::min(lq, lk);
+            const auto packed = torch::stack({q.narrow(2, 0, m), k.narrow(2, 0, m), v.narrow(2, 0, m)}, 2);
+            const auto qs = packed.select(2, 0), ks = packed.select(2, 1), vs = packed.select(2, 2);
+            CHECK(max_abs_diff(vita::nn::sam2::detail::attention(qs, ks, vs), plain(qs, ks, vs)) <= 1e-5);
+        }
+    }
+    SECTION("detail::max_pool_hw: max_pool2d over (H, W) of the NCHW permutation, rows that do not fill a window dropped")
+    {
+        for (const auto& shape : {std::vector<std::int64_t>{2, 9, 7, 5}, std::vector<std::int64_t>{3, 2, 8, 8, 6}}) {
+            const auto x = torch::randn(shape);
+            const auto d = x.dim();
+            const auto nchw = x.reshape({-1, x.size(d - 3), x.size(d - 2), x.size(d - 1)}).permute({0, 3, 1, 2});
+            auto expected = torch::max_pool2d(nchw.contiguous(), {2, 3}, {2, 3}).permute({0, 2, 3, 1});
+            auto sizes = x.sizes().vec();
+            sizes[d - 3] /= 2;
+            sizes[d - 2] /= 3;
+            expected = expected.reshape(sizes);
+            const auto y = vita::nn::sam2::detail::max_pool_hw(x, 2, 3);
+            REQUIRE(y.sizes() == expected.sizes());
+            CHECK(torch::equal(y, expected));
+            CHECK(y.is_contiguous());
+        }
+    }
 }
 
 TEST_CASE("Sine position encoding has the analytic first channels", "[nn][sam2]")

@@ -31,20 +31,21 @@ namespace vita::nn::sam2 {
 
 namespace detail {
 
-/// Max pooling with kernel = stride = `stride` over the H, W axes of a (..., H, W, C) tensor with
-/// `ceil_mode=false` (trailing rows/columns that do not fill a window are dropped): a view and a
-/// reduction, with no permute to NCHW and back.
+/// Max pooling with kernel = stride = (sh, sw) over the H, W axes of a (..., H, W, C) tensor with
+/// `ceil_mode=false` (trailing rows/columns that do not fill a window are dropped), as the official
+/// `do_pool` (`nn.MaxPool2d` on the NCHW permutation). LibTorch's max_pool2d on the channels-last
+/// view of the (N, H, W, C) memory, with no copy to NCHW: at stage 2 of B+ at 512² (1, 128, 128,
+/// 224) it took 0.7 ms against 19 ms for the same pooling as an `amax` over a (h, s, w, s) view
+/// (one core, 2026-12-22).
 inline torch::Tensor max_pool_hw(const torch::Tensor& x, std::int64_t sh, std::int64_t sw)
 {
     const auto d = x.dim();
-    const auto h = x.size(d - 3) / sh;
-    const auto w = x.size(d - 2) / sw;
+    const auto h = x.size(d - 3), w = x.size(d - 2), c = x.size(d - 1);
+    const auto nchw = x.reshape({-1, h, w, c}).permute({0, 3, 1, 2});
     auto sizes = x.sizes().vec();
-    const auto c = sizes.back();
-    sizes.resize(d - 3);
-    sizes.insert(sizes.end(), {h, sh, w, sw, c});
-    const auto cropped = x.slice(d - 3, 0, h * sh).slice(d - 2, 0, w * sw);
-    return cropped.reshape(sizes).amax({d - 2, d});
+    sizes[d - 3] = h / sh;
+    sizes[d - 2] = w / sw;
+    return torch::max_pool2d(nchw, {sh, sw}, {sh, sw}).permute({0, 2, 3, 1}).reshape(sizes);
 }
 
 /// Pads (B, H, W, C) at the bottom/right to multiples of `ws` and splits it into

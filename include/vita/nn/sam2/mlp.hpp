@@ -7,26 +7,31 @@
 #include <torch/torch.h>
 
 #include <vita/core/check.hpp>
+#include <vita/nn/sam2/utils.hpp>
 
 namespace vita::nn::sam2 {
 
 namespace detail {
 
-/// `layer(x)`, computed by oneDNN (`mkldnn_linear`) for large float32 CPU inputs when autograd is
-/// off (NoGradGuard / InferenceMode) and LibTorch has oneDNN: on a CPU build whose BLAS is
-/// OpenBLAS this is 1.5-2x faster than `torch::linear`. Same maths (only the summation order
-/// differs); everything else falls back to `torch::linear`.
+/// `layer(x)`, computed by oneDNN for inference (`use_onednn`) on at least 256 tokens: the tokens
+/// (T, k) are the channels-last memory of a (1, k, T, 1) image and the layer a 1x1 convolution
+/// (`mkldnn_convolution`, dense in and out, so no layout conversions). Same maths (only the summation order differs); everything else falls
+/// back to `torch::linear`. On one core (2026-12-22, Hiera-B+ shapes at 512², T ≥ 1024) this ran
+/// at 170–214 GFLOP/s, against 93–110 for `torch::linear` on OpenBLAS and 159–203 for
+/// `mkldnn_linear` with its conversions to and from oneDNN's layout.
 inline torch::Tensor linear(const torch::nn::Linear& layer, const torch::Tensor& x)
 {
-    constexpr std::int64_t min_rows = 256;  // below this the layout conversions do not pay
+    constexpr std::int64_t min_rows = 256;  // below this oneDNN's set-up does not pay
     const auto k = x.size(-1);
-    if (at::hasMKLDNN() && at::globalContext().userEnabledMkldnn() && !torch::GradMode::is_enabled() &&
-        x.device().is_cpu() && x.scalar_type() == torch::kFloat32 && layer->weight.scalar_type() == torch::kFloat32 &&
-        x.numel() / k >= min_rows) {
+    if (use_onednn(x) && layer->weight.scalar_type() == torch::kFloat32 && x.numel() / k >= min_rows) {
+        const auto n = layer->weight.size(0);
+        const auto tokens = x.reshape({-1, k}).contiguous();
+        const auto image = tokens.view({1, -1, 1, k}).permute({0, 3, 1, 2});  // (1, k, T, 1), channels-last
+        const auto y = torch::mkldnn_convolution(image, layer->weight.view({n, k, 1, 1}), layer->bias, {0, 0},
+                                                 {1, 1}, {1, 1}, 1);
         auto sizes = x.sizes().vec();
-        sizes.back() = layer->weight.size(0);
-        const auto y = torch::mkldnn_linear(x.reshape({-1, k}).contiguous().to_mkldnn(), layer->weight, layer->bias);
-        return y.to_dense().view(sizes);
+        sizes.back() = n;
+        return y.permute({0, 2, 3, 1}).reshape(sizes);
     }
     return layer.ptr()->forward(x);
 }
