@@ -41,9 +41,19 @@ if ! echo 'extern "C" int LLVMFuzzerTestOneInput(const char*, unsigned long) { r
   ((smoke)) && exit 0 || exit 1
 fi
 
-# The suppressions name LibTorch frames, which only the slow unwinder finds (LibTorch has no frame pointers).
+# The suppressions of fuzz/lsan.supp name a LibTorch function, which only the slow unwinder finds
+# (LibTorch has no frame pointers: the fast one stops at the first LibTorch frame, a bare address in
+# libtorch_cpu.so). Unwinding slowly at every malloc made the targets 2 to 13 times slower
+# (docs/fuzzing.md, "Throughput"), so it is on only for the programs that reach the suppressed leak
+# (PyTorchStreamReader, through load_checkpoint). The others unwind fast: there the suppression
+# cannot match, so any leak, LibTorch's included, is reported.
 export LSAN_OPTIONS="suppressions=$root/fuzz/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
-export ASAN_OPTIONS="fast_unwind_on_malloc=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+slow_unwind=" fuzz_checkpoint bad_inputs "
+asan_options() {  # asan_options PROGRAM: its ASAN_OPTIONS
+  local o=${ASAN_OPTIONS:-}
+  [[ $slow_unwind == *" $1 "* ]] && o="fast_unwind_on_malloc=0${o:+:$o}"
+  echo "$o"
+}
 launcher=()
 if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
@@ -60,7 +70,7 @@ grep -q "vita fuzz: bad_inputs" "$build.configure.log" && table_program=(bad_inp
 if ((table)); then
   ((${#table_program[@]})) || { echo "fuzz.sh: bad_inputs needs OpenCV, LibTorch and yaml-cpp" >&2; exit 1; }
   cmake --build "$build" -j "${VITA_FUZZ_JOBS:-$(nproc)}" --target bad_inputs
-  "$build/fuzz/bad_inputs" "$build/bad-inputs" | sed "s|$build/bad-inputs|.|g" >"$root/docs/bad-input.md"
+  ASAN_OPTIONS=$(asan_options bad_inputs) "$build/fuzz/bad_inputs" "$build/bad-inputs" | sed "s|$build/bad-inputs|.|g" >"$root/docs/bad-input.md"
   echo "fuzz.sh: wrote docs/bad-input.md"
   exit 0
 fi
@@ -81,7 +91,7 @@ for t in "${targets[@]}"; do
   # -malloc_limit_mb: an input of at most 16 KB that makes a reader allocate 256 MB at once is an
   # unbounded allocation (a declared size not checked against the bytes available).
   # shellcheck disable=SC2086
-  if ! "$build/fuzz/$t" "${seed[@]}" -max_total_time="$seconds" -runs="$runs" -max_len=16384 -timeout="${VITA_FUZZ_TIMEOUT:-30}" \
+  if ! ASAN_OPTIONS=$(asan_options "$t") "$build/fuzz/$t" "${seed[@]}" -max_total_time="$seconds" -runs="$runs" -max_len=16384 -timeout="${VITA_FUZZ_TIMEOUT:-30}" \
       -rss_limit_mb=2048 -malloc_limit_mb=256 -print_final_stats=1 -artifact_prefix="$build/artifacts/$t-" \
       ${VITA_FUZZ_FLAGS:-} "$corpus" "$build/seeds/$t" 2>"$build/$t.log"; then
     grep -E "ERROR|SUMMARY|runtime error|Test unit written" "$build/$t.log" >&2 || tail -20 "$build/$t.log" >&2
@@ -92,7 +102,7 @@ done
 if ((${#table_program[@]})); then
   echo "=== fuzz.sh: docs/bad-input.md against fuzz/bad_inputs.cpp"
   # (the scratch folder, named in a message as a whole, is shown as '.')
-  if ! "$build/fuzz/bad_inputs" "$build/bad-inputs" | sed "s|$build/bad-inputs|.|g" >"$build/bad-input.md" ||
+  if ! ASAN_OPTIONS=$(asan_options bad_inputs) "$build/fuzz/bad_inputs" "$build/bad-inputs" | sed "s|$build/bad-inputs|.|g" >"$build/bad-input.md" ||
       ! diff -u "$root/docs/bad-input.md" "$build/bad-input.md" >"$build/bad-input.diff"; then
     head -40 "$build/bad-input.diff" >&2
     echo "fuzz.sh: docs/bad-input.md is not what the readers say (or a reader threw a non-vita error):" \
