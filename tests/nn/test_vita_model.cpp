@@ -305,6 +305,9 @@ TEST_CASE("configurations: presets validate, key/value round trip, impossible va
     CHECK_THROWS_WITH(vn::config_from_key_values(kv{{"image_size", "500"}}, "config 'x.yaml'"),
                       Contains("config 'x.yaml'") && Contains("'image_size' is 500 but must be a positive multiple of 32"));
     CHECK_THROWS_WITH(vn::config_from_key_values(kv{{"image_size", "5x"}}, "f"), Contains("key 'image_size' = '5x' is not an integer"));
+    // fuzz_model_config: a first window of 0 made the trunk's input multiple 0 (image_size % 0).
+    CHECK_THROWS_WITH(vn::config_from_key_values(kv{{"trunk.window_spec", "0,4,14,7"}}, "f"),
+                      Contains("'trunk.window_spec' must begin with a window of 1 to 1048576 patches, not 0"));
     CHECK_THROWS_WITH(vn::config_from_key_values(kv{{"fusion", "sum"}}, "f"),
                       Contains("key 'fusion' = 'sum' is not one of conservative_product, min_of_factors"));
     CHECK_THROWS_WITH(vn::config_from_key_values(kv{{"geometric_tokens", "0"}, {"cross_modal", "separate"}}, "f"),

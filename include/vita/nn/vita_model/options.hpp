@@ -90,6 +90,12 @@ public:
     /// Throws `vita::argument_error` naming the option for an impossible combination.
     void check() const
     {
+        // hiera_input_multiple divides by nothing but is a divisor here: a first window of 0 made it 0
+        // (image_size % 0, undefined; found by fuzz_model_config), a huge one overflows 4 · lcm.
+        const auto& windows = trunk_.window_spec();
+        check_arg(!windows.empty() && windows[0] >= 1 && windows[0] <= (std::int64_t{1} << 20), "trunk.window_spec",
+                  "must begin with a window of 1 to 1048576 patches, not " +
+                      (windows.empty() ? std::string("nothing") : std::to_string(windows[0])));
         const auto m = sam2::hiera_input_multiple(trunk_);
         check_arg(image_size_ > 0 && image_size_ % m == 0, "image_size",
                   "is " + std::to_string(image_size_) + " but must be a positive multiple of " + std::to_string(m) +
