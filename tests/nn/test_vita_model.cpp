@@ -40,8 +40,10 @@ TEST_CASE("ViTA-B+ at 512: every preset's inference parameter count is the archi
 {
     // SAM2-B+ pieces (docs: sam2-notes §6): trunk, neck, conv_s0+conv_s1, two-way transformer,
     // output upscaling, one hypernetwork MLP 256→256→256→32; tokens and embeddings are 256 each.
+    // The aux depth head: 3 lateral 1x1 (256→64, bias), 2 fusion 3x3 (64→64, bias), a 1x1 to one
+    // channel without bias (the SSI loss is shift-invariant): 3·16'448 + 2·36'928 + 64.
     const std::int64_t trunk = 68'675'712, neck = 431'104, high_res = 24'672 + 256, cmt = 3'291'264,
-                       upscaling = 73'952, mlp = 139'808, token = 256, dense = 256, aux = 123'265;
+                       upscaling = 73'952, mlp = 139'808, token = 256, dense = 256, aux = 123'264;
     struct row
     {
         const char* name;

@@ -28,10 +28,14 @@ struct AuxDepthHeadOptions
 /// \f[ x_{16} = L_{16} f_{16},\quad x_s = \mathrm{GELU}\big(F_s(\mathrm{up}(x_{2s}) + L_s f_s)\big)\ (s = 8, 4),
 ///     \quad \hat d = H\,x_4, \f]
 /// with L the 1×1 lateral convolutions (in_channels → channels), F the 3×3 fusion convolutions,
-/// `up` bilinear upsampling (align_corners = false) and H a 1×1 convolution to one channel.
-/// The paper only says "lightweight convolutional decoder"; this is the smallest FPN-style decoder
-/// that uses every level (123,265 parameters at the defaults). Its output is relative depth up to
-/// scale and shift, which the SSI loss (<vita/loss/ssi_depth.hpp>) aligns per image.
+/// `up` bilinear upsampling (align_corners = false) and H a 1×1 convolution to one channel,
+/// without bias. The paper only says "lightweight convolutional decoder"; this is the smallest
+/// FPN-style decoder that uses every level (123,264 parameters at the defaults). Its output is
+/// relative depth up to scale and shift, which the SSI loss (<vita/loss/ssi_depth.hpp>) aligns per
+/// image; that loss is invariant to a shift of the prediction, so a bias in H would have a zero
+/// gradient in exact arithmetic and, under AdamW, only random-walk by about the learning rate per
+/// step on the rounding noise (two processes and one drifted apart by 6 × lr in 6 steps on
+/// `depth_head.head.bias` alone).
 ///
 /// Shapes: fpn = {(B, C, S/4, S/4), (B, C, S/8, S/8), (B, C, S/16, S/16)} → (B, S/4, S/4).
 ///
@@ -46,7 +50,7 @@ public:
         : options(o),
           lateral(register_module("lateral", make_convs(o.in_channels(), o.channels(), 1, 3))),
           fuse(register_module("fuse", make_convs(o.channels(), o.channels(), 3, 2))),
-          head(register_module("head", torch::nn::Conv2d(torch::nn::Conv2dOptions(o.channels(), 1, 1))))
+          head(register_module("head", torch::nn::Conv2d(torch::nn::Conv2dOptions(o.channels(), 1, 1).bias(false))))
     {
         check_arg(o.in_channels() > 0 && o.channels() > 0, "channels", "must be positive");
     }
