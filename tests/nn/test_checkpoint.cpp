@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdint>
 
 #include <torch/torch.h>
 
@@ -285,6 +286,49 @@ TEST_CASE("a zip archive without data.pkl, with a short storage record or with a
     write_archive(path, ck::pickle(ck::dict{}, {}).replace(3, 0, std::string("X\x01\x00\x00\x00kK\x01s", 9)));
     CHECK_THROWS_WITH(ck::load_checkpoint(path),  // {"k": 1}
                       Contains("entry 'k' of its top-level dict is of type int, where a state dict maps names"));
+}
+
+TEST_CASE("a record whose declared size the file cannot hold is refused before LibTorch allocates it",
+          "[nn][checkpoint]")
+{
+    // docs/fuzzing.md #17: LibTorch 1.13 allocates a record's declared size before reading it.
+    scratch_dir dir;
+    const auto path = dir.file("big.pt");
+    write_archive(path, ck::pickle(ck::dict{}, {}), {{"data/0", std::string(64, 'x')}});
+    REQUIRE_NOTHROW(ck::archive_reader{path});
+    const auto whole = vita::test::checkpoint::read_bytes(path);
+    // the central-directory entry of archive/data/0: its compressed and uncompressed sizes
+    const auto entry = whole.find(std::string("PK\x01\x02", 4));
+    std::size_t at = std::string::npos;
+    for (auto pos = entry; pos != std::string::npos; pos = whole.find(std::string("PK\x01\x02", 4), pos + 4))
+        if (whole.compare(pos + 46, 14, "archive/data/0") == 0)
+            at = pos;
+    REQUIRE(at != std::string::npos);
+    const auto patched = [&](std::uint32_t compressed, std::uint32_t size) {
+        auto bytes = whole;
+        for (int i = 0; i < 4; ++i) {
+            bytes[at + 20 + i] = static_cast<char>(compressed >> (8 * i) & 0xFF);
+            bytes[at + 24 + i] = static_cast<char>(size >> (8 * i) & 0xFF);
+        }
+        return bytes;
+    };
+    vita::test::checkpoint::write_bytes(path, patched(0x7FFFFFF0u, 0x7FFFFFF0u));
+    CHECK_THROWS_WITH(ck::archive_reader{path},
+                      Contains("record 'archive/data/0' declares 2147483632 bytes (2147483632 stored, method 0), which a "
+                               "file of " + std::to_string(whole.size()) + " bytes cannot hold"));
+    CHECK(vita::test::throws_exactly<vita::corrupt_file_error>([&] { ck::load_checkpoint(path); }));
+    vita::test::checkpoint::write_bytes(path, patched(64, 65));  // a stored record whose two sizes differ
+    CHECK_THROWS_WITH(ck::archive_reader{path}, Contains("record 'archive/data/0' declares 65 bytes (64 stored"));
+    // a central directory larger than the bytes before its end record (LibTorch's writer makes a
+    // zip64 archive, whose directory size is in the zip64 end record)
+    auto cut = whole;
+    const auto zip64 = cut.rfind(std::string("PK\x06\x06", 4));
+    const auto eocd = cut.rfind(std::string("PK\x05\x06", 4));
+    REQUIRE(eocd != std::string::npos);
+    const auto size_at = zip64 != std::string::npos ? zip64 + 40 : eocd + 12;
+    cut[size_at] = cut[size_at + 1] = cut[size_at + 2] = '\x7F';
+    vita::test::checkpoint::write_bytes(path, cut);
+    CHECK_THROWS_WITH(ck::archive_reader{path}, Contains("the central directory") && Contains("lies outside the file"));
 }
 
 TEST_CASE("the unpickler rejects code, unknown opcodes, bad structure and truncated input with offsets",
