@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
 
@@ -269,7 +270,6 @@ TEST_CASE("A sample's corrupt file is a corrupt_file_error and a vanished one an
         CHECK_THROWS_WITH(load(), Contains((root / "labels" / "img1.png").string() + "' has 3 channels"));
     }
 }
-#endif
 
 // Inputs of the fuzzing campaign (docs/fuzzing.md, "Findings"): see tests/geometry/test_pseudo_label_files.cpp.
 TEST_CASE("read_rgb, read_raw_label and read_depth refuse a PNG that declares more pixels than it holds",
@@ -286,3 +286,35 @@ TEST_CASE("read_rgb, read_raw_label and read_depth refuse a PNG that declares mo
     CHECK_THROWS_WITH(vita::data::read_depth(path, 0.001), Catch::Matchers::Contains("cannot read depth map '" + path));
     std::filesystem::remove(path);
 }
+
+// docs/fuzzing.md #16: OpenCV chooses its decoder from the bytes; its DICOM decoder (GDCM) aborted
+// the process on a malformed file, so only the signatures of the formats vita reads reach OpenCV.
+TEST_CASE("the readers hand OpenCV only PNG, JPEG, TIFF, BMP, WebP and PNM files, by their first bytes",
+          "[dataset][read][errors]")
+{
+    const auto dir = std::filesystem::temp_directory_path();
+    const auto dicom = (dir / "vita_test_readers_dicom.png").string();
+    std::string bytes(128, '\0');
+    bytes += "DICM";
+    bytes += std::string(16, '\x01');
+    std::ofstream(dicom, std::ios::binary) << bytes;
+    for (const auto& read : {std::function<void()>([&] { vita::data::read_rgb(dicom); }),
+                             std::function<void()>([&] { vita::data::read_raw_label(dicom); }),
+                             std::function<void()>([&] { vita::data::read_depth(dicom, 0.001); })}) {
+        CHECK(vita::test::throws_exactly<vita::corrupt_file_error>(read));
+        CHECK_THROWS_WITH(read(), Contains("'" + dicom + "': not a PNG, JPEG, TIFF, BMP, WebP or PNM file"));
+    }
+    // a BMP and a binary PGM are read as PNGs are
+    for (const char* ext : {".bmp", ".pgm", ".jpg", ".tiff"}) {
+        CAPTURE(ext);
+        const auto path = (dir / (std::string("vita_test_readers_format") + ext)).string();
+        cv::Mat grey(4, 6, CV_8UC1, cv::Scalar(7));
+        REQUIRE(cv::imwrite(path, grey));
+        const auto label = vita::data::read_raw_label(path);
+        CHECK(label.rows == 4);
+        CHECK(label.cols == 6);
+        std::filesystem::remove(path);
+    }
+    std::filesystem::remove(dicom);
+}
+#endif

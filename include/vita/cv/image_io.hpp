@@ -1,9 +1,11 @@
 #pragma once
 /// @file
-/// Reading and writing 8-bit and 16-bit images (PNG and whatever else OpenCV's imgcodecs reads)
-/// as row-major host buffers. Needs the `vita::opencv` target.
+/// Reading and writing 8-bit and 16-bit images (PNG, JPEG, TIFF, BMP, WebP and PNM, through
+/// OpenCV's imgcodecs) as row-major host buffers. Needs the `vita::opencv` target.
 ///
-/// Reads refuse, before OpenCV allocates anything, a PNG whose header declares more pixels than
+/// Reads refuse a file whose first bytes are not the signature of one of those formats (OpenCV
+/// would pick any decoder it has from the bytes, and some abort the process on malformed input),
+/// and, before OpenCV allocates anything, a PNG whose header declares more pixels than
 /// its bytes can hold (deflate compresses at most 1032:1, so a 67-byte file that declares
 /// 30000 × 30000 pixels is corrupt, not a 900 MB image), and turn OpenCV's own refusals (an image
 /// over its 2^30-pixel limit) into `vita::io_error`s that name the file.
@@ -16,6 +18,7 @@
 /// vita::cv::write_image("risk.png", values.data(), {H, W, 1});
 /// @endcode
 
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -103,6 +106,36 @@ inline std::string png_size_problem(const std::string& path)
            std::to_string(static_cast<std::uint64_t>(size)) + " bytes holds at most 1032 times its size";
 }
 
+/// The name of the image format whose signature starts `path`, among those vita hands to OpenCV
+/// (PNG, JPEG, TIFF, BMP, WebP, PNM/PFM), or "" for any other file. OpenCV picks its decoder from
+/// the bytes, not the name, and some of its decoders abort the process on malformed input instead
+/// of failing: a file with "DICM" at byte 128 went to GDCM, whose assertion killed the program
+/// (docs/fuzzing.md #16). The datasets vita reads are PNG and JPEG.
+inline std::string image_signature(const std::string& path)
+{
+    unsigned char h[12] = {};
+    std::ifstream in(path, std::ios::binary);
+    in.read(reinterpret_cast<char*>(h), sizeof h);
+    const auto n = in.gcount();
+    const auto starts = [&](const char* magic, std::size_t length, std::size_t at = 0) {
+        return static_cast<std::size_t>(n) >= at + length && std::memcmp(h + at, magic, length) == 0;
+    };
+    if (starts("\x89PNG\r\n\x1a\n", 8))
+        return "PNG";
+    if (starts("\xff\xd8\xff", 3))
+        return "JPEG";
+    if (starts("II*\0", 4) || starts("MM\0*", 4))
+        return "TIFF";
+    if (starts("BM", 2))
+        return "BMP";
+    if (starts("RIFF", 4) && starts("WEBP", 4, 8))
+        return "WebP";
+    if (n >= 3 && (h[0] == 'P') && ((h[1] >= '1' && h[1] <= '7') || h[1] == 'F' || h[1] == 'f') &&
+        std::isspace(h[2]))
+        return "PNM";
+    return {};
+}
+
 /// `cv::imread(path, flags)` after the checks of the file comment, never empty. Throws, naming
 /// `what` and the file, `vita::corrupt_file_error` for a PNG whose header declares more pixels than
 /// its bytes can hold and for a file OpenCV does not decode (truncated, not an image), and
@@ -111,6 +144,10 @@ inline ::cv::Mat imread_bounded(const std::string& path, int flags, const std::s
 {
     if (!std::filesystem::is_regular_file(path))
         throw io_error("cannot open " + what + " '" + path + "': no such file");
+    if (image_signature(path).empty())
+        throw corrupt_file_error("cannot read " + what + " '" + path +
+                                 "': not a PNG, JPEG, TIFF, BMP, WebP or PNM file (its first bytes are no image "
+                                 "signature that vita hands to OpenCV)");
     if (const auto problem = png_size_problem(path); !problem.empty())
         throw corrupt_file_error("cannot read " + what + " '" + path + "': " + problem);
     ::cv::Mat m;
