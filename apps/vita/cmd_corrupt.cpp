@@ -162,7 +162,7 @@ void write_contact_sheet(const std::string& path, const std::string& relative, c
     vita::cv::write_image(path, sheet.data, {sheet.rows, sheet.cols, 3});
 }
 
-struct failure
+struct failed_output
 {
     std::string what, reason;
 };
@@ -198,14 +198,14 @@ void run_corrupt(const corrupt_args& a)
     };
 
     std::mutex mutex;
-    std::vector<failure> failures;
+    std::vector<failed_output> failures;
     std::size_t written = 0, skipped = 0;
     vita::app::progress_bar progress("corrupt", jobs.size() * severities.size());
     vita::app::parallel_for(jobs.size(), a.threads, [&](std::size_t k) {
         const job& j = jobs[k];
         const std::string& relative = images[j.image];
         std::size_t done_here = 0, skipped_here = 0, advanced_here = 0;
-        std::vector<failure> failed_here;
+        std::vector<failed_output> failed_here;
         try {
             std::vector<int> todo;
             for (const int s : severities)
@@ -276,6 +276,6 @@ void add_corrupt(CLI::App& parent)
     });
 }
 
-const vita::app::registrar reg{"corrupt", &add_corrupt};
+const vita::app::registrar registered_corrupt{"corrupt", &add_corrupt};
 
 }  // namespace

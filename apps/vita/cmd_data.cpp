@@ -203,6 +203,6 @@ void add_data(CLI::App& parent)
     check->callback([args] { run_check(*args); });
 }
 
-const vita::app::registrar reg{"data", &add_data};
+const vita::app::registrar registered_data{"data", &add_data};
 
 }  // namespace

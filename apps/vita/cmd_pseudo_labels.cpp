@@ -93,7 +93,7 @@ std::optional<std::string> first_existing(const fs::path& dir, const std::string
     return std::nullopt;
 }
 
-struct failure
+struct failed_image
 {
     std::string stem, reason;
 };
@@ -144,7 +144,7 @@ void run_batch(const pseudo_label_args& a, Labeler labeler, const vita::cv::pseu
     std::sort(stems.begin(), stems.end());
     const auto [shard, shards] = parse_shard(a.shard);
     std::vector<vita::cv::pseudo_label_job> jobs;
-    std::vector<failure> failures;
+    std::vector<failed_image> failures;
     for (std::size_t k = 0; k < stems.size(); ++k) {
         if (k % shards != shard)
             continue;
@@ -167,7 +167,7 @@ void run_batch(const pseudo_label_args& a, Labeler labeler, const vita::cv::pseu
     fs::create_directories(a.out_dir);
     std::mutex mutex;
     std::int64_t pixels = 0, valid_pixels = 0, fallbacks = 0, labelled = 0, skipped = 0, not_started = 0;
-    std::vector<failure> skipped_on_error;                 // reason = the message
+    std::vector<failed_image> skipped_on_error;            // reason = the message
     std::map<std::string, std::int64_t> skipped_by_cause;  // cause name -> images
     const bool skip_content_errors = a.on_error == "skip";
     std::atomic<bool> stop{!failures.empty()};  // a failure that is not skipped: start no more images
@@ -180,7 +180,7 @@ void run_batch(const pseudo_label_args& a, Labeler labeler, const vita::cv::pseu
             progress.advance();
             return;
         }
-        std::optional<failure> failed;
+        std::optional<failed_image> failed;
         std::optional<std::string> cause;
         vita::cv::pseudo_label_file_summary s;
         bool done = false;
@@ -197,7 +197,7 @@ void run_batch(const pseudo_label_args& a, Labeler labeler, const vita::cv::pseu
             std::string what = e.what();
             if (what.rfind("vita: ", 0) == 0)
                 what.erase(0, 6);
-            failed = failure{job.stem, "depth map '" + job.depth_path + "': " + what};
+            failed = failed_image{job.stem, "depth map '" + job.depth_path + "': " + what};
             if (skip_content_errors)
                 cause = skippable_cause(e);
         }
@@ -399,6 +399,6 @@ void add_pseudo_labels(CLI::App& parent)
     cmd->callback([args] { run_pseudo_labels(*args); });
 }
 
-const vita::app::registrar reg{"pseudo-labels", &add_pseudo_labels};
+const vita::app::registrar registered_pseudo_labels{"pseudo-labels", &add_pseudo_labels};
 
 }  // namespace

@@ -337,6 +337,6 @@ void add_synth(CLI::App& parent)
     });
 }
 
-const vita::app::registrar reg{"synth", &add_synth};
+const vita::app::registrar registered_synth{"synth", &add_synth};
 
 }  // namespace

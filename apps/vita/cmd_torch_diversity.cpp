@@ -248,6 +248,6 @@ void add_diversity(CLI::App& parent)
 
 }  // namespace
 
-static const registrar reg{"diversity", &add_diversity};
+static const registrar registered_diversity{"diversity", &add_diversity};
 
 }  // namespace vita::app

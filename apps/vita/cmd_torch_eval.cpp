@@ -500,6 +500,6 @@ void add_eval(CLI::App& parent)
 
 }  // namespace
 
-static const registrar reg{"eval", &add_eval};
+static const registrar registered_eval{"eval", &add_eval};
 
 }  // namespace vita::app

@@ -218,6 +218,6 @@ void add_infer(CLI::App& parent)
 
 }  // namespace
 
-static const registrar reg{"infer", &add_infer};
+static const registrar registered_infer{"infer", &add_infer};
 
 }  // namespace vita::app

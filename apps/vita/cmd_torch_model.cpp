@@ -169,6 +169,6 @@ void add_model(CLI::App& parent)
 
 }  // namespace
 
-static const registrar reg{"model", &add_model};
+static const registrar registered_model{"model", &add_model};
 
 }  // namespace vita::app

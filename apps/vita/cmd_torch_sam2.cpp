@@ -291,6 +291,6 @@ void add_sam2(CLI::App& parent)
 
 }  // namespace
 
-static const registrar reg{"sam2", &add_sam2};
+static const registrar registered_sam2{"sam2", &add_sam2};
 
 }  // namespace vita::app

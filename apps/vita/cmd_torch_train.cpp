@@ -494,6 +494,6 @@ void add_train(CLI::App& parent)
 
 }  // namespace
 
-static const registrar reg{"train", &add_train};
+static const registrar registered_train{"train", &add_train};
 
 }  // namespace vita::app

@@ -28,25 +28,25 @@ namespace ref = vita::test::ref;
 
 namespace {
 
-const auto& d = vita::test::loss_dims;
+const auto& dims = vita::test::loss_dims;
 
 /// The reference L_bk of one perspective per hypothesis: w_f · focal(α_k, γ_k) + w_T · Tversky(α_FP,k, α_FN,k).
 std::vector<double> reference_pdt(const std::vector<double>& x, const std::vector<double>& y,
                                   const std::vector<vita::loss::perspective>& ps, double eps)
 {
-    std::vector<double> out(d.b * d.k);
-    for (int k = 0; k < d.k; ++k) {
+    std::vector<double> out(dims.b * dims.k);
+    for (int k = 0; k < dims.k; ++k) {
         const auto& p = ps[k];
-        const ref::dims one{d.b, 1, d.h, d.w};
+        const ref::dims one{dims.b, 1, dims.h, dims.w};
         std::vector<double> xk;  // hypothesis k of every image, as (B, 1, H, W)
-        for (int b = 0; b < d.b; ++b)
-            xk.insert(xk.end(), x.begin() + (b * d.k + k) * d.pixels(), x.begin() + (b * d.k + k + 1) * d.pixels());
+        for (int b = 0; b < dims.b; ++b)
+            xk.insert(xk.end(), x.begin() + (b * dims.k + k) * dims.pixels(), x.begin() + (b * dims.k + k + 1) * dims.pixels());
         const auto f = ref::per_image_mean(one, xk, y, [&](double a, double t) {
             return ref::focal(a, t, p.focal_alpha, p.focal_gamma);
         });
         const auto t = ref::tversky(one, xk, y, p.alpha_fp, p.alpha_fn, eps);
-        for (int b = 0; b < d.b; ++b)
-            out[b * d.k + k] = p.focal_weight * f[b] + p.tversky_weight * t[b];
+        for (int b = 0; b < dims.b; ++b)
+            out[b * dims.k + k] = p.focal_weight * f[b] + p.tversky_weight * t[b];
     }
     return out;
 }
@@ -57,10 +57,10 @@ TEMPLATE_LIST_TEST_CASE("PDT equals focal + Tversky perspective by perspective a
                         vita::test::all_makers)
 {
     using T = typename TestType::scalar;
-    const auto xv = vita::test::uniform<T>(d.b * d.k * d.pixels(), -4, 4, 201);
+    const auto xv = vita::test::uniform<T>(dims.b * dims.k * dims.pixels(), -4, 4, 201);
     const auto yv = labels_with_ignored<T>(202);
-    const auto x = TestType::template make<4>(xv, {d.b, d.k, d.h, d.w});
-    const auto y = TestType::template make<3>(yv, {d.b, d.h, d.w});
+    const auto x = TestType::template make<4>(xv, {dims.b, dims.k, dims.h, dims.w});
+    const auto y = TestType::template make<3>(yv, {dims.b, dims.h, dims.w});
     const auto xd = as_double(xv), yd = as_double(yv);
     const double tol = vita::test::tolerance<T>();
 
@@ -75,19 +75,19 @@ TEMPLATE_LIST_TEST_CASE("PDT equals focal + Tversky perspective by perspective a
                       tol, "pdt (gamma reading)");
 
     // SAM2's mask loss as one perspective: 20 · focal(0.25, 2) + Dice with +1 smoothing
-    const auto x1 = TestType::template make<4>(std::vector<T>(xv.begin(), xv.begin() + d.b * d.pixels()), {d.b, 1, d.h, d.w});
+    const auto x1 = TestType::template make<4>(std::vector<T>(xv.begin(), xv.begin() + dims.b * dims.pixels()), {dims.b, 1, dims.h, dims.w});
     const auto sam2_mask = vita::loss::pdt::sam2_mask();
-    const std::vector<double> x1d(xd.begin(), xd.begin() + d.b * d.pixels());
-    std::vector<double> expect(d.b);
-    const ref::dims one{d.b, 1, d.h, d.w};
+    const std::vector<double> x1d(xd.begin(), xd.begin() + dims.b * dims.pixels());
+    std::vector<double> expect(dims.b);
+    const ref::dims one{dims.b, 1, dims.h, dims.w};
     const auto f = ref::per_image_mean(one, x1d, yd, [](double a, double t) { return ref::focal(a, t, 0.25, 2.0); });
-    for (int b = 0; b < d.b; ++b) {
+    for (int b = 0; b < dims.b; ++b) {
         double inter = 0, sp = 0, sy = 0;  // SAM2's dice_loss: 1 − (2 Σ p y + 1) / (Σ p + Σ y + 1)
-        for (int i = 0; i < d.pixels(); ++i) {
-            const double t = yd[b * d.pixels() + i];
+        for (int i = 0; i < dims.pixels(); ++i) {
+            const double t = yd[b * dims.pixels() + i];
             if (t == 255)
                 continue;
-            const double p = ref::sigmoid(x1d[b * d.pixels() + i]);
+            const double p = ref::sigmoid(x1d[b * dims.pixels() + i]);
             inter += p * t, sp += p, sy += t;
         }
         expect[b] = 20 * f[b] + 1 - (2 * inter + 1) / (sp + sy + 1);
@@ -98,18 +98,18 @@ TEMPLATE_LIST_TEST_CASE("PDT equals focal + Tversky perspective by perspective a
 TEMPLATE_LIST_TEST_CASE("every strategy over PDT is one expression", "[loss][pdt][strategy]", vita::test::all_makers)
 {
     using T = typename TestType::scalar;
-    const auto x = TestType::template make<4>(vita::test::uniform<T>(d.b * d.k * d.pixels(), -3, 3, 211), {d.b, d.k, d.h, d.w});
-    const auto y = TestType::template make<3>(labels_with_ignored<T>(212), {d.b, d.h, d.w});
-    const auto valid = TestType::template make<3>(vita::test::bernoulli<T>(d.b * d.pixels(), 0.8, 213), {d.b, d.h, d.w});
+    const auto x = TestType::template make<4>(vita::test::uniform<T>(dims.b * dims.k * dims.pixels(), -3, 3, 211), {dims.b, dims.k, dims.h, dims.w});
+    const auto y = TestType::template make<3>(labels_with_ignored<T>(212), {dims.b, dims.h, dims.w});
+    const auto valid = TestType::template make<3>(vita::test::bernoulli<T>(dims.b * dims.pixels(), 0.8, 213), {dims.b, dims.h, dims.w});
     using B = vita::backend_for_t<decltype(x)>;
     const vita::loss::pdt pdt;
     const auto l = host(pdt.per_image(x, y));
     const double tol = vita::test::tolerance<T>();
     // L_sem = Σ_k L_k, averaged over the batch
     double sem = 0, best = 0;
-    for (int b = 0; b < d.b; ++b) {
-        sem += (l[b * 3] + l[b * 3 + 1] + l[b * 3 + 2]) / d.b;
-        best += std::min({l[b * 3], l[b * 3 + 1], l[b * 3 + 2]}) / d.b;
+    for (int b = 0; b < dims.b; ++b) {
+        sem += (l[b * 3] + l[b * 3 + 1] + l[b * 3 + 2]) / dims.b;
+        best += std::min({l[b * 3], l[b * 3 + 1], l[b * 3 + 2]}) / dims.b;
     }
     REQUIRE(B::item(vita::strategy::independent{}(pdt, x, y)) == Approx(sem).epsilon(tol));
     REQUIRE(B::item(vita::strategy::wta{}(pdt, x, y)) == Approx(best).epsilon(tol));
@@ -159,18 +159,18 @@ TEMPLATE_LIST_TEST_CASE("a validity mask hides non-finite targets from every los
 {
     using T = typename TestType::scalar;
     const T nan = std::numeric_limits<T>::quiet_NaN(), inf = std::numeric_limits<T>::infinity();
-    const auto xv = vita::test::uniform<T>(d.b * d.k * d.pixels(), -3, 3, 221);
+    const auto xv = vita::test::uniform<T>(dims.b * dims.k * dims.pixels(), -3, 3, 221);
     auto yv = labels_with_ignored<T>(222);
-    std::vector<T> vv(d.b * d.pixels(), T(1));
+    std::vector<T> vv(dims.b * dims.pixels(), T(1));
     auto clean = yv;
-    for (int i : {0, 9, d.pixels() + 3}) {
+    for (int i : {0, 9, dims.pixels() + 3}) {
         vv[i] = T(0);
         yv[i] = i == 9 ? inf : nan;  // what a depth teacher writes where it has no value
     }
-    const auto x = TestType::template make<4>(xv, {d.b, d.k, d.h, d.w});
-    const auto y = TestType::template make<3>(yv, {d.b, d.h, d.w});
-    const auto y_clean = TestType::template make<3>(clean, {d.b, d.h, d.w});
-    const auto valid = TestType::template make<3>(vv, {d.b, d.h, d.w});
+    const auto x = TestType::template make<4>(xv, {dims.b, dims.k, dims.h, dims.w});
+    const auto y = TestType::template make<3>(yv, {dims.b, dims.h, dims.w});
+    const auto y_clean = TestType::template make<3>(clean, {dims.b, dims.h, dims.w});
+    const auto valid = TestType::template make<3>(vv, {dims.b, dims.h, dims.w});
     const double tol = vita::test::tolerance<T>();
     const vita::loss::pdt pdt;
     require_all_close(host(pdt.per_image(x, y, valid)), host(pdt.per_image(x, y_clean, valid)), tol, "pdt");
