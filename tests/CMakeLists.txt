@@ -75,6 +75,17 @@ endif()
 if(VITA_HAS_OPENCV)
   target_link_libraries(vita_tests PRIVATE vita::opencv)
 endif()
+# One translation unit per test folder (tests/loss/, tests/geometry/, ...): the files of a concern
+# share their headers and most of their template instances (each loss on each backend), which one
+# unit parses and instantiates once: a cold build of vita_tests took 373 instead of 630 CPU-s in
+# Release and 411 instead of 711 in the sanitized Debug build (2 cores, 2026-12-22; docs/build-options.md).
+# The files of a folder therefore share one namespace scope: their file-local names must differ.
+foreach(source IN LISTS VITA_CORE_TEST_SOURCES)
+  get_filename_component(folder ${source} DIRECTORY)
+  get_filename_component(folder ${folder} NAME)
+  set_source_files_properties(${source} PROPERTIES UNITY_GROUP ${folder})
+endforeach()
+set_target_properties(vita_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
 vita_project_target(vita_tests)
 # A test case that cannot run on this machine (an instruction-set copy the CPU lacks) makes its
 # process exit with 77 (tests/support/isa.hpp), which CTest lists as "Skipped".

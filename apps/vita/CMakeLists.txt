@@ -37,6 +37,12 @@ function(vita_command_module target file_name module)
   set_target_properties(${target} PROPERTIES OUTPUT_NAME ${file_name} PREFIX "" SUFFIX ".so"
     LIBRARY_OUTPUT_DIRECTORY ${_vita_module_build_dir})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # Three commands per translation unit: each unit compiles the header-only library code it uses
+  # (the ViTA model, SAM2, training, evaluation) at -O2 once for all three, and parses LibTorch's
+  # headers once (13 s): a cold build of the torch module took 125 instead of 288 CPU-s, the OpenCV
+  # module 51 instead of 75 (docs/build-options.md). The files of a batch share one namespace
+  # scope: their file-local names (the registrar of each command, registry.hpp) must differ.
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 3)
   # `vita data check` and `vita eval --dataset goose:…` find the shipped class remaps
   # (data/remaps) of an uninstalled build here.
   target_compile_definitions(${target} PRIVATE VITA_APP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,9 +1,10 @@
 #pragma once
 // Registration of the `vita` subcommands. Each cmd_<name>.cpp registers itself with
-//   static const vita::app::registrar reg{"name", &add_name};
-// when its module is loaded; a new subcommand adds its file and its line in commands.hpp. The
-// registry lives in the program, which exports its symbols, so that every module registers into
-// the same one; main() adds the commands in name order.
+//   static const vita::app::registrar registered_name{"name", &add_name};
+// when its module is loaded (registered_<name>, not a shared name: a module compiles its commands
+// in unity batches, which share one namespace scope); a new subcommand adds its file and its line
+// in commands.hpp. The registry lives in the program, which exports its symbols, so that every
+// module registers into the same one; main() adds the commands in name order.
 #include <algorithm>
 #include <string>
 #include <vector>
