@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets of fuzz/ (clang, -fsanitize=fuzzer,address,undefined) in build/fuzz
 # and runs each for a given time on its corpus (docs/fuzzing.md).
-#   scripts/fuzz.sh [--time SECONDS] [--runs N] [--smoke] [--table] [TARGET...]
+#   scripts/fuzz.sh [--time SECONDS] [--runs N] [--smoke [--require]] [--table] [TARGET...]
 # --time: seconds per target (default 60); --runs: stop a target after N executions as well
 # (default: no limit). TARGETs: fuzz_npy fuzz_image ... (default: every target that was built).
 # --smoke: the CI check of scripts/test.sh: replays each target's seeds and mutates them (libFuzzer
 # seed 1) for --time seconds (default there: 10) and checks that docs/bad-input.md is what fuzz/bad_inputs.cpp
-# prints; without clang and libFuzzer it says so and succeeds.
+# prints; without clang and libFuzzer it says so and succeeds, unless --require (scripts/test.sh,
+# whose set-up installs them: there a toolchain that cannot build the targets is a failure, not a
+# skip that would pass CI without fuzzing).
 # --table: only rewrites docs/bad-input.md from fuzz/bad_inputs.cpp.
 # Corpora grow in build/fuzz/corpus/<target> (seeded by fuzz/make_seeds.py); a crashing, leaking,
 # hanging or over-allocating input is written to build/fuzz/artifacts/ and the script fails.
@@ -16,14 +18,15 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=$root/build/fuzz
-seconds= runs=-1 smoke=0 table=0 targets=()
+seconds= runs=-1 smoke=0 require=0 table=0 targets=()
 while (($#)); do
   case $1 in
     --time) seconds=$2; shift 2 ;;
     --runs) runs=$2; shift 2 ;;
     --smoke) smoke=1; shift ;;
+    --require) require=1; shift ;;
     --table) table=1; shift ;;
-    -h|--help) sed -n '2,16p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "${BASH_SOURCE[0]}"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option '$1'" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -31,15 +34,32 @@ done
 
 [[ -n $seconds ]] || { ((smoke)) && seconds=10 || seconds=60; }
 cxx=${CXX:-clang++}
+skip_or_fail() {  # skip_or_fail MESSAGE: a missing toolchain skips the smoke run, fails otherwise
+  echo "fuzz.sh: $1"
+  ((smoke && !require)) && exit 0 || exit 1
+}
 if ! command -v "$cxx" >/dev/null || ! "$cxx" --version 2>/dev/null | grep -q clang; then
-  echo "fuzz.sh: '$cxx' is not clang; the fuzz targets need clang and libFuzzer (apt-get install clang libfuzzer-14-dev)"
-  ((smoke)) && exit 0 || exit 1
+  skip_or_fail "'$cxx' is not clang; the fuzz targets need clang and libFuzzer (apt-get install clang libfuzzer-14-dev libclang-rt-14-dev)"
 fi
+# The runtimes of all three sanitizers: Debian's clang links them (libclang_rt.fuzzer, .asan,
+# .ubsan_standalone) from libclang-rt-14-dev (compiler-rt), which it only recommends: without it
+# a fresh machine's clang compiles the targets but cannot link them.
+probe_log=$(mktemp)
 if ! echo 'extern "C" int LLVMFuzzerTestOneInput(const char*, unsigned long) { return 0; }' |
-    "$cxx" -x c++ -fsanitize=fuzzer -o /dev/null - 2>/dev/null; then
-  echo "fuzz.sh: $cxx cannot link -fsanitize=fuzzer (apt-get install libfuzzer-14-dev)"
-  ((smoke)) && exit 0 || exit 1
+    "$cxx" -x c++ -fsanitize=fuzzer,address,undefined -o /dev/null - 2>"$probe_log"; then
+  grep -m3 -E "cannot find|error" "$probe_log" || true
+  rm -f "$probe_log"
+  skip_or_fail "$cxx cannot link -fsanitize=fuzzer,address,undefined (apt-get install libclang-rt-14-dev libfuzzer-14-dev)"
 fi
+rm -f "$probe_log"
+# fuzz/lsan.supp names functions, so the sanitizers must symbolize the stacks of a leak, with
+# llvm-symbolizer (Debian: llvm-14, which clang does not pull in); without it no suppression
+# matches and LibTorch's known leak (see "Not fixed" in docs/fuzzing.md) fails the run.
+symbolizer=${ASAN_SYMBOLIZER_PATH:-$("$cxx" -print-prog-name=llvm-symbolizer)}
+[[ -x $symbolizer ]] || symbolizer=$(command -v llvm-symbolizer || true)
+[[ -n $symbolizer && -x $symbolizer ]] ||
+  skip_or_fail "no llvm-symbolizer, which the leak suppressions of fuzz/lsan.supp need (apt-get install llvm-14)"
+export ASAN_SYMBOLIZER_PATH=$symbolizer
 
 # The suppressions of fuzz/lsan.supp name a LibTorch function, which only the slow unwinder finds
 # (LibTorch has no frame pointers: the fast one stops at the first LibTorch frame, a bare address in

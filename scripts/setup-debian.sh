@@ -11,7 +11,10 @@ packages=(
   libtorch-dev libopenblas0-pthread        # LibTorch calls the system BLAS: OpenBLAS, not the reference BLAS
   libgloo-dev                              # headers of the Gloo that LibTorch links: c10d's ProcessGroupGloo (vita/nn/distributed)
   python3-torch python3-numpy              # optional reference rows in bench/ and fixture cross-checks
-  clang libfuzzer-14-dev                   # the fuzz targets of fuzz/ (scripts/fuzz.sh; test.sh's fuzz configuration)
+  # the fuzz targets of fuzz/ (scripts/fuzz.sh; test.sh's fuzz configuration); clang only
+  # recommends libclang-rt-14-dev (the sanitizer and libFuzzer runtimes) and llvm-14 (llvm-symbolizer,
+  # which the leak suppressions need)
+  clang libfuzzer-14-dev libclang-rt-14-dev llvm-14
 )
 if [[ "${VITA_WITH_TORCH:-AUTO}" == "OFF" ]]; then
   packages=("${packages[@]/libtorch-dev/}")

@@ -5,8 +5,9 @@
 #   2. build/sanitize  Debug + AddressSanitizer/UndefinedBehaviorSanitizer, VITA_WITH_TORCH=OFF: the
 #                      core tests and examples (header, package and compile-fail checks run in 1)
 #   3. build/fuzz      the libFuzzer targets of fuzz/ (clang), each run for VITA_FUZZ_SMOKE_S seconds
-#                      (default 10) on its seed corpus: scripts/fuzz.sh --smoke; skipped, with a
-#                      message, where clang or libFuzzer is missing
+#                      (default 10) on its seed corpus: scripts/fuzz.sh --smoke --require (the set-up
+#                      installs clang and its runtimes, so a toolchain that cannot link the targets
+#                      fails the run instead of skipping the fuzz configuration)
 # Environment: VITA_TEST_CONFIGS="release sanitize fuzz" (the default) selects the configurations,
 #              VITA_JOBS (default: nproc) the build parallelism.
 set -euo pipefail
@@ -38,7 +39,7 @@ fi
 for config in $configs; do
   if [[ $config == fuzz ]]; then
     echo "=== vita tests: fuzz"
-    phase "fuzz: build + smoke" env VITA_FUZZ_JOBS="$jobs" bash "$root/scripts/fuzz.sh" --smoke --time "${VITA_FUZZ_SMOKE_S:-10}"
+    phase "fuzz: build + smoke" env VITA_FUZZ_JOBS="$jobs" bash "$root/scripts/fuzz.sh" --smoke --require --time "${VITA_FUZZ_SMOKE_S:-10}"
     continue
   fi
   case $config in
