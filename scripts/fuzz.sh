@@ -44,14 +44,11 @@ fi
 # The runtimes of all three sanitizers: Debian's clang links them (libclang_rt.fuzzer, .asan,
 # .ubsan_standalone) from libclang-rt-14-dev (compiler-rt), which it only recommends: without it
 # a fresh machine's clang compiles the targets but cannot link them.
-probe_log=$(mktemp)
-if ! echo 'extern "C" int LLVMFuzzerTestOneInput(const char*, unsigned long) { return 0; }' |
-    "$cxx" -x c++ -fsanitize=fuzzer,address,undefined -o /dev/null - 2>"$probe_log"; then
-  grep -m3 -E "cannot find|error" "$probe_log" || true
-  rm -f "$probe_log"
+if ! probe=$(echo 'extern "C" int LLVMFuzzerTestOneInput(const char*, unsigned long) { return 0; }' |
+    "$cxx" -x c++ -fsanitize=fuzzer,address,undefined -o /dev/null - 2>&1); then
+  grep -m3 -E "cannot find|error" <<<"$probe" || true
   skip_or_fail "$cxx cannot link -fsanitize=fuzzer,address,undefined (apt-get install libclang-rt-14-dev libfuzzer-14-dev)"
 fi
-rm -f "$probe_log"
 # fuzz/lsan.supp names functions, so the sanitizers must symbolize the stacks of a leak, with
 # llvm-symbolizer (Debian: llvm-14, which clang does not pull in); without it no suppression
 # matches and LibTorch's known leak (see "Not fixed" in docs/fuzzing.md) fails the run.
