@@ -15,8 +15,8 @@ namespace detail {
 
 /// `layer(x)`, computed by oneDNN for inference (`use_onednn`) on at least 256 tokens: the tokens
 /// (T, k) are the channels-last memory of a (1, k, T, 1) image and the layer a 1x1 convolution
-/// (`mkldnn_convolution`, dense in and out, so no layout conversions). Same maths (only the summation order differs); everything else falls
-/// back to `torch::linear`. On one core (2026-12-22, Hiera-B+ shapes at 512², T ≥ 1024) this ran
+/// (`mkldnn_convolution`, dense in and out, so no layout conversions). Same maths (only the
+/// summation order differs); everything else falls back to `torch::linear`. On one core (2026-12-22, Hiera-B+ shapes at 512², T ≥ 1024) this ran
 /// at 170–214 GFLOP/s, against 93–110 for `torch::linear` on OpenBLAS and 159–203 for
 /// `mkldnn_linear` with its conversions to and from oneDNN's layout.
 inline torch::Tensor linear(const torch::nn::Linear& layer, const torch::Tensor& x)
