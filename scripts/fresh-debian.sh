@@ -9,7 +9,8 @@
 # the new machine's toolchain (build-essential, cmake, GoogleTest/Mock, Google Benchmark,
 # clang-format, clang-tidy, cppcheck, clangd, bear, gdb, valgrind, heaptrack, python3).
 # --keep: keep the chroot (its path is printed) instead of removing it.
-# Needs root, debootstrap and a Debian mirror (VITA_DEBIAN_MIRROR, default http://deb.debian.org/debian).
+# Needs root and a Debian mirror (VITA_DEBIAN_MIRROR, default http://deb.debian.org/debian); installs
+# debootstrap on the host where it is missing.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 minimal=0 keep=0 command=(bash scripts/test.sh)
@@ -18,12 +19,15 @@ while (($#)); do
     --minimal) minimal=1; shift ;;
     --keep) keep=1; shift ;;
     --) shift; (($#)) && command=("$@"); break ;;
-    -h|--help) sed -n '2,12p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    -h|--help) sed -n '2,13p' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) echo "fresh-debian.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 [[ $(id -u) -eq 0 ]] || { echo "fresh-debian.sh: needs root (chroot, mount)" >&2; exit 1; }
-command -v debootstrap >/dev/null || { echo "fresh-debian.sh: needs debootstrap (apt-get install debootstrap)" >&2; exit 1; }
+if ! command -v debootstrap >/dev/null; then
+  echo "=== fresh-debian.sh: installing debootstrap"
+  apt-get update -q >/dev/null && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends debootstrap >/dev/null
+fi
 
 base=(git ca-certificates)
 ((minimal)) || base+=(build-essential cmake libgtest-dev libgmock-dev libbenchmark-dev clang-format clang-tidy
