@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -50,6 +49,7 @@
 #include "config_file.hpp"
 #include "launch.hpp"
 #include "registry.hpp"
+#include "training_log.hpp"
 #include "training_data.hpp"
 
 namespace vita::app {
@@ -78,68 +78,6 @@ struct train_run
     std::string dist_store = "tcp";
     double dist_timeout = 300;  // seconds
 };
-
-std::atomic<bool> interrupted{false};
-extern "C" void on_interrupt(int) { interrupted = true; }
-
-std::string duration(double s)
-{
-    char buf[32];
-    const long t = static_cast<long>(s + 0.5);
-    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-    return buf;
-}
-
-/// Metrics log lines with a step at most `step` (what a resume from that checkpoint keeps).
-void truncate_log(const std::filesystem::path& log, std::int64_t step)
-{
-    if (!std::filesystem::exists(log))
-        return;
-    std::vector<std::string> keep;
-    std::ifstream in(log);
-    for (std::string line; std::getline(in, line);) {
-        const auto j = json::parse(line, nullptr, false);
-        if (!j.is_discarded() && j.value("step", std::int64_t{0}) <= step)
-            keep.push_back(line);
-    }
-    in.close();
-    std::ofstream out(log, std::ios::trunc);
-    for (const auto& l : keep)
-        out << l << '\n';
-}
-
-/// The loss curves of the metrics log as a PNG.
-void plot_losses(const std::filesystem::path& log, const std::filesystem::path& png)
-{
-    std::ifstream in(log);
-    cv::line_chart chart;
-    chart.title = "training loss";
-    chart.x_label = "optimiser step";
-    chart.y_label = "loss";
-    chart.log_y = true;
-    for (const char* name : {"total", "L_sem", "L_geo", "L_distill"})
-        chart.series.push_back({name, {}, {}});
-    for (std::string line; std::getline(in, line);) {
-        const auto j = json::parse(line, nullptr, false);
-        if (j.is_discarded() || !j.contains("loss"))
-            continue;
-        const double step = j["step"].get<double>();
-        const auto& l = j["loss"];
-        for (auto& s : chart.series)
-            if (l.contains(s.name) && l[s.name].get<double>() > 0) {
-                s.x.push_back(step);
-                s.y.push_back(l[s.name].get<double>());
-            }
-    }
-    std::vector<cv::chart_series> used;
-    for (auto& s : chart.series)
-        if (!s.x.empty())
-            used.push_back(std::move(s));
-    if (used.empty())
-        return;
-    chart.series = std::move(used);
-    cv::write_image(png.string(), chart.render());
-}
 
 void train(const train_run& run)
 {
@@ -313,7 +251,7 @@ void train(const train_run& run)
     if (world > 1)
         say("vita train: rank 0 of %lld (%s), gradients all-reduced in %zu buckets, %zu bytes per step\n",
             static_cast<long long>(world), ctx.backend().c_str(), reducer.bucket_count(), reducer.bytes_per_step());
-    std::signal(SIGINT, on_interrupt);
+    catch_interrupt();
     std::ofstream metrics;
     if (main_rank)
         metrics.open(log, std::ios::app);
@@ -400,7 +338,7 @@ void train(const train_run& run)
                     "distill %.4f | lr x%.3f | %.1f img/s | ETA %s\n",
                     static_cast<long long>(epoch + 1), static_cast<long long>(options.epochs), static_cast<long long>(step),
                     static_cast<long long>(planned), r.total, r.semantic, tokens.c_str(), r.geometric, r.slope, r.elev,
-                    r.distill, r.lr_factor, rate, duration(eta).c_str());
+                    r.distill, r.lr_factor, rate, format_duration(eta).c_str());
                 json lr;
                 for (const auto& g : trainer.optimizer().groups())
                     lr[g.name] = g.lr * r.lr_factor;
@@ -419,7 +357,7 @@ void train(const train_run& run)
             }
             if (options.checkpoint_every > 0 && step % options.checkpoint_every == 0)
                 checkpoint();
-            if (interrupted) {
+            if (interrupt_requested()) {
                 checkpoint();
                 say("vita train: interrupted at step %lld; checkpoint %s written; continue with --resume\n",
                     static_cast<long long>(step), last.string().c_str());
@@ -437,9 +375,9 @@ void train(const train_run& run)
     if (!val_set || !std::filesystem::exists(best))
         std::filesystem::copy_file(last, best, std::filesystem::copy_options::overwrite_existing);
     metrics.close();
-    plot_losses(log, out / "loss_curves.png");
+    plot_losses(log, out / "loss_curves.png", {"total", "L_sem", "L_geo", "L_distill"});
     std::printf("vita train: %s done in %s (%lld steps, %.1f img/s); best validation IoU %.4f (epoch %lld); %s, %s\n",
-                config.name.c_str(), duration(seconds()).c_str(), static_cast<long long>(trainer.progress().step),
+                config.name.c_str(), format_duration(seconds()).c_str(), static_cast<long long>(trainer.progress().step),
                 images / std::max(seconds(), 1e-9), trainer.progress().best_iou,
                 static_cast<long long>(trainer.progress().best_epoch), best.string().c_str(),
                 (out / "loss_curves.png").string().c_str());

@@ -11,6 +11,15 @@
 
 namespace vita::app {
 
+/// A duration in seconds as "h:mm:ss".
+inline std::string format_duration(double s)
+{
+    char buf[32];
+    const long t = static_cast<long>(s + 0.5);
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+    return buf;
+}
+
 class progress_bar
 {
 public:
@@ -59,14 +68,6 @@ private:
                      bar.c_str(), done, total_, 100.0 * frac, rate, format_duration(eta).c_str(),
                      (last || !tty_) ? "\n" : "");
         std::fflush(stderr);
-    }
-
-    static std::string format_duration(double s)
-    {
-        char buf[32];
-        const long t = static_cast<long>(s + 0.5);
-        std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-        return buf;
     }
 
     std::string label_;

@@ -6,7 +6,8 @@
 /// and own checkpoints and Python reads vita's files with a plain `torch.load(path)` (also with
 /// `weights_only=True`): a zip archive with `data.pkl` (pickle protocol 2), one `data/<n>` record
 /// per tensor, `version` and `byteorder` ("little"). `save_checkpoint` writes
-/// `{"model": state_dict}`, the layout of the official SAM2 checkpoints.
+/// `{"model": state_dict}`, the layout of the official SAM2 checkpoints; `write_checkpoint_atomically`
+/// replaces a file so that it is always the old or the complete new one (training checkpoints).
 ///
 /// @code
 /// vita::nn::checkpoint::save_checkpoint("vita_b+.pt", vita::nn::checkpoint::state_dict_of(*model));
@@ -14,11 +15,17 @@
 /// @endcode
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
+#include <system_error>
 #include <vector>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <torch/types.h>
 
+#include <vita/core/error.hpp>
 #include <vita/nn/checkpoint/archive.hpp>
 #include <vita/nn/checkpoint/pickler.hpp>
 #include <vita/nn/checkpoint/value.hpp>
@@ -40,6 +47,36 @@ inline void write_checkpoint(const std::string& path, const value& object)
     for (std::size_t i = 0; i < storages.size(); ++i)
         zip.write_record("data/" + std::to_string(i), storages[i].data_ptr(), storages[i].nbytes());
     zip.finish();
+}
+
+namespace detail {
+/// Flushes `path` (a file or a folder) to the disk; throws `vita::io_error` on failure.
+inline void fsync_path(const std::string& path)
+{
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0)
+        throw io_error("cannot open '" + path + "' to flush it to disk");
+    const int rc = ::fsync(fd);
+    ::close(fd);
+    if (rc != 0)
+        throw io_error("cannot flush '" + path + "' to disk");
+}
+}  // namespace detail
+
+/// Writes `contents` to `path` so that `path` is always either the old file or the complete new
+/// one: a temporary file next to it, fsync, rename, fsync of the folder.
+inline void write_checkpoint_atomically(const std::string& path, const value& contents)
+{
+    const std::filesystem::path target(path);
+    const auto tmp = target.string() + ".tmp";
+    write_checkpoint(tmp, contents);
+    detail::fsync_path(tmp);
+    std::error_code ec;
+    std::filesystem::rename(tmp, target, ec);
+    if (ec)
+        throw io_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+    const auto folder = target.has_parent_path() ? target.parent_path().string() : std::string(".");
+    detail::fsync_path(folder);
 }
 
 /// Writes `{"model": tensors}` to `path`, the layout of the official SAM2 checkpoints.

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// The optimiser's parameter groups of a ViTA model: the paper's component-wise learning rates
-/// (Sec. IV-B) crossed with SAM2's weight-decay rule.
+/// The optimiser's parameter groups: components at their own learning rates crossed with SAM2's
+/// weight-decay rule (`grouped_parameters`), and the ViTA model's components with the paper's
+/// component-wise learning rates (Sec. IV-B).
 
 #include <cstdint>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include <torch/torch.h>
 
+#include <vita/core/check.hpp>
 #include <vita/core/error.hpp>
 #include <vita/nn/vita_model/vita_model.hpp>
 #include <vita/train/options.hpp>
@@ -49,26 +51,35 @@ struct ParameterGroup
     std::vector<torch::Tensor> params;
 };
 
-/// The trainable parameters of `model` in up to six groups: each component at its learning rate
-/// (`o.lr_encoder`, `o.lr_decoder`, `o.lr_geometric`), split by SAM2's weight-decay rule —
-/// `o.weight_decay` on tensors of two or more dimensions (weight matrices, convolution kernels,
+/// A component's name and base learning rate, for `grouped_parameters`.
+struct ComponentRate
+{
+    std::string name;
+    double lr = 0;
+};
+
+/// The trainable parameters of `model` in up to 2·C groups: component c = `component_index(key)`
+/// (0 … C − 1, C = `rates.size()`) at `rates[c].lr`, split by SAM2's weight-decay rule —
+/// `weight_decay` on tensors of two or more dimensions (weight matrices, convolution kernels,
 /// token tables, embeddings), none on vectors (biases, LayerNorm and LayerNorm2d scales), as
-/// SAM2's configs exempt `*bias*` and LayerNorm. Frozen parameters (`requires_grad` false, e.g.
-/// the encoder with `freeze_encoder`) are left out; empty groups are dropped.
-inline std::vector<ParameterGroup> parameter_groups(const vita_model::VitaModelImpl& model,
-                                                    const ::vita::train::train_options& o)
+/// SAM2's configs exempt `*bias*` and LayerNorm. Frozen parameters (`requires_grad` false) are
+/// left out; empty groups are dropped. Throws `vita::argument_error` for an index out of range.
+template <class ComponentIndex>
+std::vector<ParameterGroup> grouped_parameters(const torch::nn::Module& model, const std::vector<ComponentRate>& rates,
+                                               double weight_decay, ComponentIndex component_index)
 {
     std::vector<ParameterGroup> groups;
-    for (const auto& [name, lr] : {std::pair<const char*, double>{"encoder", o.lr_encoder},
-                                   {"decoder", o.lr_decoder},
-                                   {"geometric", o.lr_geometric}}) {
-        groups.push_back({name, lr, o.weight_decay, {}, {}});
-        groups.push_back({std::string(name) + "/no_decay", lr, 0.0, {}, {}});
+    for (const auto& r : rates) {
+        groups.push_back({r.name, r.lr, weight_decay, {}, {}});
+        groups.push_back({r.name + "/no_decay", r.lr, 0.0, {}, {}});
     }
     for (const auto& p : model.named_parameters()) {
         if (!p.value().requires_grad())
             continue;
-        const auto g = 2 * static_cast<std::size_t>(component_of(p.key())) + (p.value().dim() <= 1 ? 1 : 0);
+        const auto c = static_cast<std::size_t>(component_index(p.key()));
+        check_arg(c < rates.size(), "component_index", "gave " + std::to_string(c) + " for parameter '" + p.key() +
+                                                           "' but there are " + std::to_string(rates.size()) + " components");
+        const auto g = 2 * c + (p.value().dim() <= 1 ? 1 : 0);
         groups[g].names.push_back(p.key());
         groups[g].params.push_back(p.value());
     }
@@ -77,6 +88,17 @@ inline std::vector<ParameterGroup> parameter_groups(const vita_model::VitaModelI
         if (!g.params.empty())
             used.push_back(std::move(g));
     return used;
+}
+
+/// The trainable parameters of a ViTA model in up to six groups: each component (`component_of`)
+/// at its learning rate (`o.lr_encoder`, `o.lr_decoder`, `o.lr_geometric`), with `o.weight_decay`
+/// by `grouped_parameters`' rule (frozen parameters, e.g. the encoder with `freeze_encoder`, are
+/// left out).
+inline std::vector<ParameterGroup> parameter_groups(const vita_model::VitaModelImpl& model,
+                                                    const ::vita::train::train_options& o)
+{
+    return grouped_parameters(model, {{"encoder", o.lr_encoder}, {"decoder", o.lr_decoder}, {"geometric", o.lr_geometric}},
+                              o.weight_decay, [](const std::string& key) { return component_of(key); });
 }
 
 }  // namespace vita::nn::training

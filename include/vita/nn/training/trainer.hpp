@@ -18,6 +18,7 @@
 #include <vita/core/error.hpp>
 #include <vita/nn/training/adamw.hpp>
 #include <vita/nn/training/autocast.hpp>
+#include <vita/nn/training/gradient_clipping.hpp>
 #include <vita/nn/training/parameter_groups.hpp>
 #include <vita/nn/vita_model/config.hpp>
 #include <vita/nn/vita_model/loss.hpp>
@@ -138,7 +139,7 @@ public:
         }
         if (gradient_hook_)
             gradient_hook_();
-        r.grad_norm = clip_gradients();
+        r.grad_norm = clip_grad_norm(optimizer_.groups(), options_.grad_clip);
         if (!std::isfinite(r.grad_norm))
             throw numeric_error("training step " + std::to_string(progress_.step + 1) +
                                 ": the gradient norm is not finite (" + std::to_string(r.grad_norm) +
@@ -205,32 +206,6 @@ private:
             throw numeric_error("training step " + std::to_string(progress_.step + 1) + " (epoch " +
                                 std::to_string(progress_.epoch + 1) + "): the model's " + name +
                                 " are not finite (NaN or Inf input, or diverged weights); the weights were not updated");
-    }
-
-    /// The global L2 norm of every gradient (in double), scaled down to `grad_clip` when above it.
-    double clip_gradients()
-    {
-        std::vector<torch::Tensor> grads;
-        for (const auto& g : optimizer_.groups())
-            for (const auto& p : g.params)
-                if (p.grad().defined())
-                    grads.push_back(p.grad());
-        if (grads.empty())
-            return 0.0;
-        // The squared norms stay on the device and are summed there in double: one host
-        // synchronisation per step, not one per parameter tensor.
-        std::vector<torch::Tensor> squares;
-        squares.reserve(grads.size());
-        for (const auto& g : grads)
-            squares.push_back(g.to(torch::kFloat64).pow(2).sum());
-        const double norm = std::sqrt(torch::stack(squares).sum().item<double>());
-        if (options_.grad_clip > 0 && norm > options_.grad_clip && std::isfinite(norm)) {
-            torch::NoGradGuard no_grad;
-            const double scale = options_.grad_clip / (norm + 1e-6);  // torch.nn.utils.clip_grad_norm_'s rule
-            for (auto& g : grads)
-                g.mul_(scale);
-        }
-        return norm;
     }
 
     vita_model::VitaModel model_;
