@@ -75,18 +75,32 @@ inline HieraOptions hiera_options(model_size size)
     throw argument_error("argument 'size' is not a known SAM2 model size");
 }
 
-/// The full single-image options of an official size and version at input resolution `image_size`.
-inline Sam2ImageModelOptions sam2_options(model_size size, model_version version = model_version::sam2_1,
-                                          std::int64_t image_size = 1024)
+/// The single-image options of SAM2 on any Hiera `trunk`, as `build_sam2` assembles them from a
+/// config: the neck at width `d_model` (and sine encodings of d_model channels) on the trunk's
+/// stage channels (reversed, as `backbone_channel_list`), and the decoder SAM2Base hard-codes on that width (two-way
+/// transformer of depth 2, 8 heads, MLP 2048; IoU head 3 × 256). Throws `vita::argument_error`
+/// for a `d_model` < 8 (conv_s0 has d_model / 8 channels).
+inline Sam2ImageModelOptions sam2_options_for_trunk(const HieraOptions& trunk, std::int64_t d_model,
+                                                    std::int64_t image_size, model_version version = model_version::sam2_1)
 {
-    const auto trunk = hiera_options(size);
+    check_arg(d_model >= 8 && d_model % 8 == 0, "d_model", "is " + std::to_string(d_model) + " but must be a positive multiple of 8");
     std::vector<std::int64_t> channels;
     for (const auto& spec : hiera_block_specs(trunk))
         if (channels.empty() || channels.back() != spec.dim_out)
             channels.push_back(spec.dim_out);
-    return Sam2ImageModelOptions(trunk, FpnNeckOptions(256, std::vector<std::int64_t>(channels.rbegin(), channels.rend())))
+    return Sam2ImageModelOptions(trunk, FpnNeckOptions(d_model, std::vector<std::int64_t>(channels.rbegin(), channels.rend()))
+                                            .position_encoding(PositionEmbeddingSineOptions(d_model)))
+        .transformer(TwoWayTransformerOptions{}.embedding_dim(d_model))
+        .mask_decoder(MaskDecoderOptions(d_model))
         .image_size(image_size)
         .version(version);
+}
+
+/// The full single-image options of an official size and version at input resolution `image_size`.
+inline Sam2ImageModelOptions sam2_options(model_size size, model_version version = model_version::sam2_1,
+                                          std::int64_t image_size = 1024)
+{
+    return sam2_options_for_trunk(hiera_options(size), 256, image_size, version);
 }
 
 /// Named factories: `tiny()`, `small()`, `base_plus()`, `large()` (SAM2.1 by default).
