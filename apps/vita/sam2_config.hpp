@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@
 #endif
 
 #include <vita/core/error.hpp>
+#include <vita/nn/checkpoint/sam2_video_parts.hpp>
 #include <vita/nn/checkpoint/value.hpp>
 #include <vita/nn/sam2/config.hpp>
 
@@ -71,6 +73,162 @@ inline sam2::Sam2ImageModelOptions sam2_options_from_checkpoint(const nn::checkp
     const auto version =
         tensors.contains("no_obj_embed_spatial") ? sam2::model_version::sam2_1 : sam2::model_version::sam2;
     return sam2::sam2_options(*size, version, image_size);
+}
+
+
+/// An official SAM2 YAML config (the layout of `sam2/configs/sam2.1/sam2.1_hiera_*.yaml`) for
+/// `options`, with the video parts `video` (<vita/nn/checkpoint/sam2_video_parts.hpp>) sized to
+/// match: hydra's `build_sam2(config, checkpoint)` builds from it the SAM2Base whose state dict a
+/// `vita sam2 pretrain` checkpoint holds, and `sam2_options_from_yaml` reads it back. The image
+/// path's settings are written out in full; the memory settings are the official ones, at the
+/// model's width (`memory_attention.d_model`, `memory_encoder.in_dim` and the fuser's `dim` are
+/// the neck's d_model; `feat_sizes` the stride-16 grid).
+inline std::string sam2_yaml_text(const sam2::Sam2ImageModelOptions& o, const nn::checkpoint::sam2_video_parts& video)
+{
+    const auto list = [](const std::vector<std::int64_t>& v) {
+        std::string s = "[";
+        for (std::size_t i = 0; i < v.size(); ++i)
+            s += (i ? ", " : "") + std::to_string(v[i]);
+        return s + "]";
+    };
+    const auto& t = o.trunk();
+    const auto& n = o.neck();
+    const auto& pe = n.position_encoding();
+    const auto d = std::to_string(n.d_model());
+    const auto grid = std::to_string(o.image_size() / o.backbone_stride());
+    const auto number = [](double v) {
+        std::ostringstream out;
+        out << v;
+        const auto s = out.str();
+        return s.find_first_of(".e") == std::string::npos ? s + ".0" : s;
+    };
+    const auto flag = [](bool b) { return b ? std::string("true") : std::string("false"); };
+    std::ostringstream y;
+    y << "# @package _global_\n"
+         "# Written by vita (vita sam2 pretrain): the official SAM2 config layout for this model, so that\n"
+         "# sam2.build_sam.build_sam2(<this file>, <its sam2.pt>) builds it and loads the checkpoint strictly.\n\n"
+         "model:\n"
+         "  _target_: sam2.modeling.sam2_base.SAM2Base\n"
+         "  image_encoder:\n"
+         "    _target_: sam2.modeling.backbones.image_encoder.ImageEncoder\n"
+         "    scalp: " << o.scalp() << "\n"
+         "    trunk:\n"
+         "      _target_: sam2.modeling.backbones.hieradet.Hiera\n"
+         "      embed_dim: " << t.embed_dim() << "\n"
+         "      num_heads: " << t.num_heads() << "\n"
+         "      q_pool: " << t.q_pool() << "\n"
+         "      q_stride: [" << (*t.q_stride())[0] << ", " << (*t.q_stride())[1] << "]\n"
+         "      stages: " << list(t.stages()) << "\n"
+         "      dim_mul: " << number(t.dim_mul()) << "\n"
+         "      head_mul: " << number(t.head_mul()) << "\n"
+         "      global_att_blocks: " << list(t.global_att_blocks()) << "\n"
+         "      window_pos_embed_bkg_spatial_size: [" << (*t.window_pos_embed_bkg_spatial_size())[0] << ", "
+      << (*t.window_pos_embed_bkg_spatial_size())[1] << "]\n"
+         "      window_spec: " << list(t.window_spec()) << "\n"
+         "    neck:\n"
+         "      _target_: sam2.modeling.backbones.image_encoder.FpnNeck\n"
+         "      position_encoding:\n"
+         "        _target_: sam2.modeling.position_encoding.PositionEmbeddingSine\n"
+         "        num_pos_feats: " << pe.num_pos_feats() << "\n"
+         "        normalize: " << flag(pe.normalize()) << "\n"
+         "        scale: " << (pe.scale() ? number(*pe.scale()) : std::string("null")) << "\n"
+         "        temperature: " << number(pe.temperature()) << "\n"
+         "      d_model: " << d << "\n"
+         "      backbone_channel_list: " << list(n.backbone_channel_list()) << "\n"
+         "      fpn_top_down_levels: " << (n.fpn_top_down_levels() ? list(*n.fpn_top_down_levels()) : std::string("null")) << "\n"
+         "      fpn_interp_model: " << (n.fpn_interp_model() == sam2::fpn_interpolation::nearest ? "nearest" : "bilinear") << "\n"
+         "      fuse_type: " << (n.fuse_type() == sam2::fpn_fuse::sum ? "sum" : "avg") << "\n\n"
+         "  memory_attention:\n"
+         "    _target_: sam2.modeling.memory_attention.MemoryAttention\n"
+         "    d_model: " << d << "\n"
+         "    pos_enc_at_input: true\n"
+         "    layer:\n"
+         "      _target_: sam2.modeling.memory_attention.MemoryAttentionLayer\n"
+         "      activation: relu\n"
+         "      dim_feedforward: " << video.dim_feedforward() << "\n"
+         "      dropout: 0.1\n"
+         "      pos_enc_at_attn: false\n"
+         "      self_attention:\n"
+         "        _target_: sam2.modeling.sam.transformer.RoPEAttention\n"
+         "        rope_theta: 10000.0\n"
+         "        feat_sizes: [" << grid << ", " << grid << "]\n"
+         "        embedding_dim: " << d << "\n"
+         "        num_heads: 1\n"
+         "        downsample_rate: 1\n"
+         "        dropout: 0.1\n"
+         "      d_model: " << d << "\n"
+         "      pos_enc_at_cross_attn_keys: true\n"
+         "      pos_enc_at_cross_attn_queries: false\n"
+         "      cross_attention:\n"
+         "        _target_: sam2.modeling.sam.transformer.RoPEAttention\n"
+         "        rope_theta: 10000.0\n"
+         "        feat_sizes: [" << grid << ", " << grid << "]\n"
+         "        rope_k_repeat: True\n"
+         "        embedding_dim: " << d << "\n"
+         "        num_heads: 1\n"
+         "        downsample_rate: 1\n"
+         "        dropout: 0.1\n"
+         "        kv_in_dim: " << video.mem_dim() << "\n"
+         "    num_layers: " << video.attention_layers() << "\n\n"
+         "  memory_encoder:\n"
+         "    _target_: sam2.modeling.memory_encoder.MemoryEncoder\n"
+         "    in_dim: " << d << "\n"
+         "    out_dim: " << video.mem_dim() << "\n"
+         "    position_encoding:\n"
+         "      _target_: sam2.modeling.position_encoding.PositionEmbeddingSine\n"
+         "      num_pos_feats: " << video.mem_dim() << "\n"
+         "      normalize: true\n"
+         "      scale: null\n"
+         "      temperature: 10000\n"
+         "    mask_downsampler:\n"
+         "      _target_: sam2.modeling.memory_encoder.MaskDownSampler\n"
+         "      embed_dim: " << d << "\n"
+         "      kernel_size: " << video.mask_kernel_size() << "\n"
+         "      stride: " << video.mask_stride() << "\n"
+         "      padding: " << video.mask_kernel_size() / 2 << "\n"
+         "      total_stride: " << video.mask_total_stride() << "\n"
+         "    fuser:\n"
+         "      _target_: sam2.modeling.memory_encoder.Fuser\n"
+         "      layer:\n"
+         "        _target_: sam2.modeling.memory_encoder.CXBlock\n"
+         "        dim: " << d << "\n"
+         "        kernel_size: " << video.fuser_kernel_size() << "\n"
+         "        padding: " << video.fuser_kernel_size() / 2 << "\n"
+         "        layer_scale_init_value: 1e-6\n"
+         "        use_dwconv: True\n"
+         "      num_layers: " << video.fuser_layers() << "\n\n"
+         "  num_maskmem: " << video.num_maskmem() << "\n"
+         "  image_size: " << o.image_size() << "\n"
+         "  backbone_stride: " << o.backbone_stride() << "\n"
+         "  sigmoid_scale_for_mem_enc: 20.0\n"
+         "  sigmoid_bias_for_mem_enc: -10.0\n"
+         "  use_mask_input_as_output_without_sam: true\n"
+         "  directly_add_no_mem_embed: true\n"
+         "  no_obj_embed_spatial: " << flag(video.sam2_1()) << "\n"
+         "  use_high_res_features_in_sam: true\n"
+         "  multimask_output_in_sam: true\n"
+         "  iou_prediction_use_sigmoid: " << flag(o.mask_decoder().iou_prediction_use_sigmoid()) << "\n"
+         "  use_obj_ptrs_in_encoder: true\n"
+         "  add_tpos_enc_to_obj_ptrs: true\n"
+         "  proj_tpos_enc_in_obj_ptrs: " << flag(video.sam2_1()) << "\n"
+         "  use_signed_tpos_enc_to_obj_ptrs: " << flag(video.sam2_1()) << "\n"
+         "  only_obj_ptrs_in_the_past_for_eval: true\n"
+         "  pred_obj_scores: " << flag(o.mask_decoder().pred_obj_scores()) << "\n"
+         "  pred_obj_scores_mlp: " << flag(o.mask_decoder().pred_obj_scores_mlp()) << "\n"
+         "  fixed_no_obj_ptr: true\n"
+         "  multimask_output_for_tracking: true\n"
+         "  use_multimask_token_for_obj_ptr: " << flag(o.mask_decoder().use_multimask_token_for_obj_ptr()) << "\n"
+         "  multimask_min_pt_num: 0\n"
+         "  multimask_max_pt_num: 1\n"
+         "  use_mlp_for_obj_ptr_proj: true\n"
+         "  compile_image_encoder: False\n";
+    return y.str();
+}
+
+/// The video parts that `sam2_yaml_text` writes for `options` (official sizes at its width).
+inline nn::checkpoint::sam2_video_parts sam2_video_parts_for(const sam2::Sam2ImageModelOptions& o)
+{
+    return nn::checkpoint::sam2_video_parts{}.hidden_dim(o.neck().d_model()).sam2_1(o.version() == sam2::model_version::sam2_1);
 }
 
 #ifdef VITA_APP_WITH_YAML
