@@ -118,6 +118,13 @@ if(VITA_BUILD_TESTS)
     set_tests_properties("cli: eval writes one Table II report over a GOOSE tree, a folder and their corrupted copies"
       PROPERTIES TIMEOUT 600 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
   endif()
+  if(VITA_HAS_TORCH AND _vita_cli_yaml)
+    add_test(NAME "cli: sam2 pretrain writes an official checkpoint and config, same bytes per seed, resumes after SIGINT"
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/sam2_pretrain.sh ${_cli} ${_work}-pretrain
+              ${PROJECT_SOURCE_DIR}/examples/ablations/sam2-micro.yaml)
+    set_tests_properties("cli: sam2 pretrain writes an official checkpoint and config, same bytes per seed, resumes after SIGINT"
+      PROPERTIES TIMEOUT 600 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+  endif()
   # vita sam2 encode / predict on a checkpoint saved by python3-torch, checked against the library
   # by vita_torch_tests' hidden case [sam2_cli] (test/sam2_cli.sh; 77 = no torch in /usr/bin/python3)
   if(VITA_HAS_TORCH AND TARGET vita_torch_tests)

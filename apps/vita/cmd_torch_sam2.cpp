@@ -9,6 +9,7 @@
 // checkpoint in the official format (docs/nn/sam2.md, "Pretraining").
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -292,6 +293,7 @@ struct pretrain_run
     std::int64_t corrections = 8;
     std::int64_t mask_only = 2;
     double box_probability = 0.5;
+    bool feed_back_mask = true;
     std::string iou_loss = "l1";
     std::int64_t loss_size = 0;
     double lr_encoder = 1e-3, lr_decoder = 1e-3;
@@ -311,6 +313,7 @@ struct pretrain_run
                 {"steps", steps},             {"batch_size", batch_size},
                 {"masks_per_image", masks_per_image}, {"corrections", corrections},
                 {"mask_only", mask_only},     {"box_probability", box_probability},
+                {"feed_back_mask", feed_back_mask},
                 {"iou_loss", iou_loss},       {"loss_size", loss_size},
                 {"lr_encoder", lr_encoder},
                 {"lr_decoder", lr_decoder},   {"weight_decay", weight_decay},
@@ -335,6 +338,7 @@ struct pretrain_run
         get("corrections", corrections);
         get("mask_only", mask_only);
         get("box_probability", box_probability);
+        get("feed_back_mask", feed_back_mask);
         get("iou_loss", iou_loss);
         get("loss_size", loss_size);
         get("lr_encoder", lr_encoder);
@@ -406,6 +410,7 @@ void pretrain(pretrain_run run)
     io.corrections = run.corrections;
     io.mask_only = run.mask_only;
     io.box_probability = run.box_probability;
+    io.feed_back_mask = run.feed_back_mask;
     io.box = nn::pretrain::box_prompt::for_image(model_options.image_size());
     nn::pretrain::MaskLoss loss;
     loss.loss_size = run.loss_size;
@@ -494,7 +499,8 @@ void pretrain(pretrain_run run)
             checkpoint();
             std::printf("vita sam2 pretrain: interrupted at step %lld; checkpoint %s written; continue with --resume\n",
                         static_cast<long long>(done), last.string().c_str());
-            return;
+            std::fflush(stdout);
+            std::_Exit(130);  // as vita train: the shell's status for a run ended by SIGINT
         }
         if (run.checkpoint_every > 0 && done % run.checkpoint_every == 0)
             checkpoint();
@@ -578,6 +584,10 @@ void add_sam2(CLI::App& parent)
         ->capture_default_str()->check(CLI::NonNegativeNumber);
     pt->add_option("--box-probability", p.box_probability, "chance that a step starts from boxes instead of clicks (SAM2: 0.5)")
         ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+    pt->add_option("--feed-back-mask", p.feed_back_mask,
+                   "feed each prediction's low-res logits back as the next mask prompt: true = SAM's loop, false = "
+                   "SAM2's (clicks only)")
+        ->capture_default_str();
     pt->add_option("--iou-loss", p.iou_loss, "IoU-head regression: l1 (SAM2) or mse (SAM)")->capture_default_str();
     pt->add_option("--loss-size", p.loss_size,
                    "side at which the mask losses are computed, 0 = the image's (SAM2); the decoder's grid S/4 is "

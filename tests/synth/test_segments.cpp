@@ -92,7 +92,7 @@ TEST_CASE("segments of rendered scenes cover most of the image and respect the a
         CHECK(covered > f.pixels() * 8 / 10);
         for (std::size_t k = 0; k < s.count(); ++k) {
             CHECK(area[k] == s.area[k]);
-            CHECK(s.area[k] >= 19);  // ceil(0.002 · 96²) = 19 > min_area_pixels
+            CHECK(s.area[k] >= 93);  // ceil(0.01 · 96²) = 93 > min_area_pixels
         }
     }
     vita::synth::segment_options bad;

@@ -28,11 +28,14 @@ namespace vita::synth {
 struct segment_options
 {
     /// A segment needs at least `min_area_fraction` of the image's pixels (and at least
-    /// `min_area_pixels`); smaller ones are dropped: a handful of pixels at 128² is a blade of
-    /// grass or a speck of a far rock, whose only learnable answer is "the pixel I clicked".
-    /// SAM's own automatic masks drop regions below 100 px at 1024² (≈ 1e-4); here the images are
-    /// 64× smaller in area, so the default is higher. In [0, 1).
-    double min_area_fraction = 0.002;
+    /// `min_area_pixels`); smaller ones are dropped. At 1 % (164 px at 128²) a segment still covers
+    /// 10 cells of the mask decoder's S/4 output grid; the specks below that (a blade of grass, a far
+    /// rock: more than half of all connected regions of a rendered frame) carry almost no pixels,
+    /// yet under a per-mask mean they would dominate both the objective and the mIoU. (Measured:
+    /// the micro model's pretraining at 0.2 %, with the loss at S/4, stayed on the plateau of all
+    /// logits below 0 for 300 steps; at 1 %, with the loss at the image's side, it left it after
+    /// ~140.) In [0, 1).
+    double min_area_fraction = 0.01;
     std::size_t min_area_pixels = 16;  ///< > 0
     bool include_sky = true;           ///< sky regions are segments too (SA-1B masks sky as well)
 };

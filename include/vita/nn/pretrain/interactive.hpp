@@ -32,13 +32,17 @@ namespace vita::nn::pretrain {
 /// batch as SAM2 does, else one point inside the mask. A prediction is multimask (three masks,
 /// trained by their minimum) exactly when the prompt has one point and no box (SAM2's
 /// `multimask_min/max_pt_num` 0–1); the mask passed on to the next iteration is the one with the
-/// highest predicted IoU. The fed-back logits are detached: the iterations share gradients only
-/// through the image features (a choice: SAM does not say; SAM2's training loop does the same).
+/// highest predicted IoU. With `feed_back_mask` (SAM: "we also supply the mask prediction from
+/// the previous iteration as an additional prompt") its low-resolution logits are the next mask
+/// prompt, detached, so the iterations share gradients only through the image features (a
+/// choice: SAM does not say); without it (SAM2's `_iter_correct_pt_sampling` adds clicks only)
+/// every iteration sees the clicks alone, and a mask-only iteration repeats the previous prompt.
 struct InteractiveOptions
 {
     std::int64_t corrections = 8;   ///< ≥ 0
     std::int64_t mask_only = 2;     ///< ≥ 0
     double box_probability = 0.5;   ///< in [0, 1]
+    bool feed_back_mask = true;     ///< SAM's loop (true) or SAM2's (false)
     box_prompt box{};               ///< the box's noise (scale `noise_bound` with the image: `box_prompt::for_image`)
 
     void check() const
@@ -185,7 +189,8 @@ inline InteractiveReport interactive_loss(sam2::Sam2ImageModelImpl& model, const
         if (it == 0)
             r.first_iou = r.last_iou;
         previous = std::move(step.mask);
-        state.mask_logits = std::move(step.logits);
+        if (o.feed_back_mask)
+            state.mask_logits = std::move(step.logits);
         ++r.iterations;
     }
     return r;
