@@ -52,6 +52,7 @@ file(GLOB VITA_CORE_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/geometry/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/io/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/bev/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/synth/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/dataset/test_*.cpp  # vita/data/ (OpenCV): each file is guarded by VITA_WITH_OPENCV
   ${CMAKE_CURRENT_SOURCE_DIR}/train/test_*.cpp

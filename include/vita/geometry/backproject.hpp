@@ -95,11 +95,9 @@ struct pinhole
     struct bound
     {
         double inv_fx, inv_fy, cx, cy;
-        vec3 operator()(double r, double c, double d) const
-        {
-            const double z = 1.0 / d;
-            return {(c - cx) * inv_fx * z, (r - cy) * inv_fy * z, z};
-        }
+        vec3 operator()(double r, double c, double d) const { return at_depth(r, c, 1.0 / d); }
+        /// The point at z-depth `z` (metric depth from a sensor, or 1/d).
+        vec3 at_depth(double r, double c, double z) const { return {(c - cx) * inv_fx * z, (r - cy) * inv_fy * z, z}; }
     };
 
     bound bind(std::int64_t, std::int64_t) const
