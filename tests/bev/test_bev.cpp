@@ -117,7 +117,7 @@ TEST_CASE("flat ground seen by a level camera maps to a flat, fully known area o
     const double range = 5.0, res = 0.1;
     const grid_spec grid = grid_spec::centred(12, 12, res);
     const rigid_transform extrinsics = camera_mount{scene.height, 0}.extrinsics();
-    const layers map = rasterise(scene.maps(), {scene.intrinsics(), extrinsics, range}, grid);
+    const layers map = rasterise(scene.maps(), {scene.intrinsics(), extrinsics, {}, range}, grid);
 
     // The seen ground: x from the bottom row's ray to the range, |y| ≤ x · (c0 + ½)/f (the image's side edges).
     const double near = scene.height * scene.f / (scene.size - 1 - scene.c0()), half_tan = (scene.c0() + 0.5) / scene.f;
@@ -153,7 +153,7 @@ TEST_CASE("a box on the ground marks the cells of its footprint, and only those"
     scene.render();
     const double res = 0.1;
     const grid_spec grid = grid_spec::centred(12, 12, res);
-    const projection p{scene.intrinsics(), camera_mount{scene.height, 0}.extrinsics(), 5.0};
+    const projection p{scene.intrinsics(), camera_mount{scene.height, 0}.extrinsics(), {}, 5.0};
     const layers worst = rasterise(scene.maps(), p, grid, worst_case{});
     const layers mean = rasterise(scene.maps(), p, grid);
     std::size_t marked = 0, in_footprint = 0;
@@ -182,7 +182,7 @@ TEST_CASE("a world-fixed grid places the frame through the robot's pose", "[bev]
     scene.render();
     const rigid_transform pose = from_quaternion({5, 2, 0}, 0, 0, std::sin(M_PI / 4), std::cos(M_PI / 4));
     const grid_spec grid = grid_spec::centred(16, 16, 0.25, 5, 2);
-    const layers map = rasterise(scene.maps(), {scene.intrinsics(), pose * camera_mount{scene.height, 0}.extrinsics(), 4.0}, grid);
+    const layers map = rasterise(scene.maps(), {scene.intrinsics(), camera_mount{scene.height, 0}.extrinsics(), pose, 4.0}, grid);
     CHECK(map.known(static_cast<std::size_t>(grid.index_of(5.0, 5.0))));   // 3 m ahead of the robot (north)
     CHECK(!map.known(static_cast<std::size_t>(grid.index_of(8.0, 2.0))));  // 3 m east: outside the view
     CHECK(!map.known(static_cast<std::size_t>(grid.index_of(5.0, -1.0))));  // behind
@@ -375,7 +375,7 @@ TEST_CASE("bad input to the bird's-eye map throws typed errors naming the argume
     level_scene scene;
     scene.size = 40, scene.f = 20;
     scene.render();
-    const projection p{scene.intrinsics(), camera_mount{scene.height, 0}.extrinsics(), 5.0};
+    const projection p{scene.intrinsics(), camera_mount{scene.height, 0}.extrinsics(), {}, 5.0};
     const grid_spec grid = grid_spec::centred(12, 12, 0.1);
     std::vector<float> small(10 * 10, 1.0f);
     auto maps = scene.maps();
@@ -391,8 +391,8 @@ TEST_CASE("bad input to the bird's-eye map throws typed errors naming the argume
     grid_spec empty = grid;
     empty.cols = 0;
     CHECK_THROWS_WITH(rasterise(scene.maps(), p, empty), Catch::Contains("'grid'"));
-    CHECK_THROWS_AS(rasterise(scene.maps(), {scene.intrinsics(), p.camera_to_grid, 0.0}, grid), vita::argument_error);
-    const projection no_focal{{0, 20, 19.5, 19.5}, p.camera_to_grid, 5.0};
+    CHECK_THROWS_AS(rasterise(scene.maps(), {scene.intrinsics(), p.camera_to_robot, {}, 0.0}, grid), vita::argument_error);
+    const projection no_focal{{0, 20, 19.5, 19.5}, p.camera_to_robot, {}, 5.0};
     CHECK_THROWS_WITH(rasterise(scene.maps(), no_focal, grid), Catch::Contains("'fx'"));
     CHECK_THROWS_WITH(from_quaternion({0, 0, 0}, 0, 0, 0, 2), Catch::Contains("'quaternion'"));
     const std::array<double, 12> stretched{2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};

@@ -27,7 +27,7 @@
 /// @code
 /// vita::bev::bev_map<> map{{vita::bev::grid_spec::centred(40, 40, 0.1), /*decay=*/0.99}};
 /// map.recentre(pose.translation.x, pose.translation.y);
-/// map.add(vita::bev::rasterise(pixels, {k, pose * extrinsics}, map.grid()));
+/// map.add(vita::bev::rasterise(pixels, {k, extrinsics, pose}, map.grid()));
 /// @endcode
 
 #include <algorithm>

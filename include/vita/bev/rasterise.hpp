@@ -7,18 +7,18 @@
 /// <vita/geometry/backproject.hpp>, then the extrinsics and pose of <vita/bev/pose.hpp>):
 /// \f[ \mathbf p_c = z\Big(\tfrac{c - c_x}{f_x},\ \tfrac{r - c_y}{f_y},\ 1\Big),\qquad
 ///     \mathbf p_g = T_{gc}\,\mathbf p_c,\qquad \text{cell} = \big(\lfloor (p_{g,x} - o_x)/s\rfloor,\ \lfloor (p_{g,y} - o_y)/s\rfloor\big), \f]
-/// with \f$T_{gc}\f$ the camera → grid transform: the extrinsics for a robot-centred grid, pose ·
-/// extrinsics for a world-fixed one. Pixels with depth that is not finite, ≤ 0 or beyond
-/// `max_range` are skipped (sky, holes of a LiDAR-densified map), and so are points outside the
-/// grid. The point's height is not used: a pixel on an obstacle's side marks the cell the
-/// obstacle stands on.
+/// with \f$T_{gc} = T_{gr}T_{rc}\f$ the camera → grid transform: the extrinsics, then the pose for
+/// a world-fixed grid (identity for a robot-centred one). Pixels with depth that is not finite,
+/// ≤ 0 or beyond `max_range` are skipped (sky, holes of a LiDAR-densified map), and so are points
+/// higher than `max_height` above the robot's ground plane (robot z) and points outside the grid.
+/// Below that height a pixel on an obstacle's side marks the cell the obstacle stands on.
 ///
 /// Shapes: depth, traversability and the optional confidence and risk maps are (H, W) and equal.
 /// Cost: one pass over the pixels and one over the cells (docs/performance.md, "Bird's-eye map").
 ///
 /// @code
 /// vita::bev::pixel_maps<float> px{{depth.data(), H, W}, {t.data(), H, W}, {c.data(), H, W}};
-/// auto frame = vita::bev::rasterise(px, {intrinsics, extrinsics}, vita::bev::grid_spec::centred(20, 20, 0.05));
+/// auto frame = vita::bev::rasterise(px, {intrinsics, extrinsics}, vita::bev::grid_spec::centred(20, 20, 0.05));  // robot-centred
 /// @endcode
 
 #include <cmath>
@@ -53,12 +53,17 @@ struct pixel_maps
 /// How the pixels of a frame reach the grid.
 struct projection
 {
-    geometry::pinhole intrinsics;   ///< in pixels of the maps
-    rigid_transform camera_to_grid;  ///< camera → grid frame (extrinsics, or pose · extrinsics)
+    geometry::pinhole intrinsics;     ///< in pixels of the maps
+    rigid_transform camera_to_robot;  ///< the extrinsics (camera_mount)
+    rigid_transform robot_to_grid{};  ///< the pose for a world-fixed grid; identity for a robot-centred one
     /// Pixels farther than this (m, z-depth) are skipped; > 0. 20 m: a 5 cm cell then still holds
     /// a few pixels of a 512-px, 90° image (one pixel spans z/f ≈ 8 cm there), and the range
     /// error of stereo or monocular depth grows as z².
     double max_range = 20.0;
+    /// Points higher than this above the robot's ground plane (robot z, m) are skipped: overhangs
+    /// the robot passes under (a tree's crown, a bridge), not obstacles; > 0. 2 m: Nav2's
+    /// obstacle layer default `max_obstacle_height`; set it to the robot's height.
+    double max_height = 2.0;
 };
 
 namespace detail {
@@ -100,8 +105,10 @@ layers rasterise(const pixel_maps<T>& maps, const projection& p, const grid_spec
         detail::check_same_view(maps.slope_risk, depth, "slope_risk");
         detail::check_same_view(maps.elevation_risk, depth, "elevation_risk");
     }
+    check_greater(p.max_height, 0.0, "max_height");
     const auto back_project = p.intrinsics.bind(depth.rows, depth.cols);
-    const rigid_transform& to_grid = p.camera_to_grid;
+    const rigid_transform& to_robot = p.camera_to_robot;
+    const rigid_transform& to_grid = p.robot_to_grid;
 
     std::vector<typename Policy::cell> cells(static_cast<std::size_t>(grid.cells()));
     layers out = layers::unknown(grid, has_risks);
@@ -111,7 +118,10 @@ layers rasterise(const pixel_maps<T>& maps, const projection& p, const grid_spec
             const T z = depth(r, c);
             if (!(z > 0 && z <= max_range))
                 continue;  // also NaN
-            const vec3 q = to_grid(back_project.at_depth(static_cast<double>(r), static_cast<double>(c), static_cast<double>(z)));
+            const vec3 b = to_robot(back_project.at_depth(static_cast<double>(r), static_cast<double>(c), static_cast<double>(z)));
+            if (!(b.z <= p.max_height))
+                continue;
+            const vec3 q = to_grid(b);
             const std::int64_t cell = grid.index_of(q.x, q.y);
             if (cell < 0)
                 continue;
