@@ -18,6 +18,7 @@
 #include <vita/bev/nav2.hpp>
 #include <vita/bev/picture.hpp>
 #include <vita/bev/rasterise.hpp>
+#include <vita/bev/trajectory.hpp>
 #include <vita/io/npy.hpp>
 
 #include "support/errors.hpp"
@@ -403,4 +404,36 @@ TEST_CASE("bad input to the bird's-eye map throws typed errors naming the argume
     CHECK_THROWS_WITH(bev_map<>(no_memory), Catch::Contains("'decay'"));
     CHECK_THROWS_WITH(grid_spec::centred(10, 10, 0.0), Catch::Contains("'resolution'"));
     CHECK_THROWS_AS(read_nav2("/nonexistent/map.yaml"), vita::io_error);
+}
+
+TEST_CASE("pose files: TUM round trip, KITTI camera poses become robot poses, malformed lines are named", "[bev][trajectory]")
+{
+    const auto dir = std::filesystem::temp_directory_path() / "vita_bev_poses";
+    std::filesystem::create_directories(dir);
+    const rigid_transform robot = translation({1, 2, 0.5}) * axis_angle({0, 0, 1}, 0.5) * axis_angle({0, 1, 0}, 0.1);
+    write_tum((dir / "tum.txt").string(), {{0.0, {}}, {0.2, robot}});
+    const auto tum = read_tum((dir / "tum.txt").string());
+    REQUIRE(tum.size() == 2);
+    CHECK(tum[1].time == Approx(0.2));
+    check_near(tum[1].pose({0.3, -0.2, 1}), robot({0.3, -0.2, 1}), 1e-7);
+
+    // KITTI: camera i in camera 0's frame is E⁻¹ T_i E for a robot pose T_i (robot 0 at the origin).
+    const rigid_transform e = camera_mount{1.1, 8}.extrinsics();
+    const rigid_transform camera = inverse(e) * robot * e;
+    std::ofstream(dir / "kitti.txt") << "1 0 0 0 0 1 0 0 0 0 1 0\n"
+                                     << camera.rotation[0] << " " << camera.rotation[1] << " " << camera.rotation[2] << " "
+                                     << camera.translation.x << " " << camera.rotation[3] << " " << camera.rotation[4] << " "
+                                     << camera.rotation[5] << " " << camera.translation.y << " " << camera.rotation[6] << " "
+                                     << camera.rotation[7] << " " << camera.rotation[8] << " " << camera.translation.z << "\n";
+    const auto kitti = read_kitti((dir / "kitti.txt").string(), e);
+    REQUIRE(kitti.size() == 2);
+    check_near(kitti[0].pose({1, 2, 3}), {1, 2, 3}, 1e-9);
+    check_near(kitti[1].pose({0.3, -0.2, 1}), robot({0.3, -0.2, 1}), 1e-5);
+
+    std::ofstream(dir / "bad.txt") << "# comment\n0 1 2 3 0 0 0 1\n0.1 1 2 3 0 0 0\n";
+    CHECK(vita::test::throws_exactly<vita::corrupt_file_error>([&] { read_tum((dir / "bad.txt").string()); }));
+    CHECK_THROWS_WITH(read_tum((dir / "bad.txt").string()), Catch::Contains("line 3"));
+    std::ofstream(dir / "scaled.txt") << "0 1 2 3 0 0 0 2\n";
+    CHECK_THROWS_WITH(read_tum((dir / "scaled.txt").string()), Catch::Contains("line 1") && Catch::Contains("quaternion"));
+    std::filesystem::remove_all(dir);
 }

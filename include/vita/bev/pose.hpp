@@ -102,6 +102,32 @@ inline rigid_transform from_quaternion(const vec3& t, double qx, double qy, doub
             t};
 }
 
+/// The unit quaternion (qx, qy, qz, qw) of `a`'s rotation, with qw ≥ 0 (Shepperd's method: the
+/// largest of the four squared components is taken first, so no division is by a small number).
+inline std::array<double, 4> to_quaternion(const rigid_transform& a)
+{
+    const auto& r = a.rotation;
+    const double t = r[0] + r[4] + r[8];
+    std::array<double, 4> q{};
+    if (t > std::max({r[0], r[4], r[8]})) {
+        const double w = 0.5 * std::sqrt(1 + t);
+        q = {(r[7] - r[5]) / (4 * w), (r[2] - r[6]) / (4 * w), (r[3] - r[1]) / (4 * w), w};
+    } else if (r[0] >= r[4] && r[0] >= r[8]) {
+        const double x = 0.5 * std::sqrt(1 + r[0] - r[4] - r[8]);
+        q = {x, (r[1] + r[3]) / (4 * x), (r[2] + r[6]) / (4 * x), (r[7] - r[5]) / (4 * x)};
+    } else if (r[4] >= r[8]) {
+        const double y = 0.5 * std::sqrt(1 - r[0] + r[4] - r[8]);
+        q = {(r[1] + r[3]) / (4 * y), y, (r[5] + r[7]) / (4 * y), (r[2] - r[6]) / (4 * y)};
+    } else {
+        const double z = 0.5 * std::sqrt(1 - r[0] - r[4] + r[8]);
+        q = {(r[2] + r[6]) / (4 * z), (r[5] + r[7]) / (4 * z), z, (r[3] - r[1]) / (4 * z)};
+    }
+    if (q[3] < 0)
+        for (double& v : q)
+            v = -v;
+    return q;
+}
+
 /// The transform of a row-major 3 × 4 matrix [R | t] (KITTI's pose line). Throws
 /// `vita::argument_error` unless R is a rotation to 1e-4 (RᵀR = I, det R = +1) and all finite.
 inline rigid_transform from_matrix_3x4(const std::array<double, 12>& m)
