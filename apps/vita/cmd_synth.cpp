@@ -24,6 +24,7 @@
 #include "registry.hpp"
 #include "synth_evaluate.hpp"
 #include "synth_io.hpp"
+#include "synth_sequence.hpp"
 
 namespace {
 
@@ -41,6 +42,7 @@ struct synth_args
     unsigned threads = 0;
     bool evaluate = false;
     bool fractions_given = false;  ///< --split-fractions was passed
+    vita::app::sequence_options sequence;  ///< --sequence N: a drive instead of a dataset
 };
 
 std::vector<synth::biome> parse_biomes(const std::vector<std::string>& names)
@@ -209,6 +211,8 @@ void run_synth(synth_args& a)
 {
     auto& d = a.dataset;
     d.biomes = parse_biomes(a.biomes);
+    if (a.sequence.frames > 0)
+        return vita::app::write_sequence(a.out, d, a.sequence, a.threads);
     d.cross_domain = parse_biomes(a.cross_domain);
     if (!a.fractions_given && d.cross_domain.empty())
         a.fractions = {0.8, 0.1, 0.1};
@@ -328,6 +332,11 @@ void add_synth(CLI::App& parent)
                     "Evaluation label: highest traversable height above the local ground (m)");
     cmd->add_option("--contact-sheet", args->sheet_scenes, "Scenes on the contact sheet (the first of each split first)");
     cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)");
+    cmd->add_option("--sequence", args->sequence.frames,
+                    "Instead of a dataset: a drive of N frames along the trail of one scene (seed --seed, the first --biome) "
+                    "with exact poses and depth, and the true traversability grid (docs/bev.md)");
+    cmd->add_option("--step", args->sequence.step, "--sequence: metres along the trail between frames");
+    cmd->add_option("--truth-resolution", args->sequence.truth_resolution, "--sequence: cell of the true grid (m)");
     cmd->add_flag("--evaluate", args->evaluate,
                   "Also compute the geometric pseudo-labels (vita::geometry) on every teacher depth map, print how well "
                   "they recover the true slope and elevation, and write evaluation.json and figure_geometry.png");

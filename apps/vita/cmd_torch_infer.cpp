@@ -6,6 +6,8 @@
 // aspect kept so that its longer side is the model's input S and padded at the bottom/right with
 // the normalised mean (0); the logits of the padded part are cropped before they are resized back
 // to the image's size, so the per-image normalisation of C sees the image only.
+// With --bev (and --bev-depth, --intrinsics, --mount-height/--mount-pitch): each image's map in a
+// robot-centred grid, <stem>_bev.pgm/.yaml (Nav2), <stem>_bev.png and <stem>_bev/ (.npy layers).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,6 +34,7 @@
 #include <vita/io/npy.hpp>
 #include <vita/nn/sam2/transforms.hpp>
 
+#include "bev_frame.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
@@ -51,6 +54,7 @@ struct infer_run
     int threads = 0;
     std::string format = "npy";
     bool no_panel = false;
+    bev_frame_options bev;  ///< --bev: each image's bird's-eye map (bev_frame.hpp)
 };
 
 /// One letterboxed image: the network input and where the image lies in it.
@@ -169,6 +173,17 @@ void infer(const infer_run& run)
                 write_map(run, it.stem, "R_slope", maps.r_slope[0]);
                 write_map(run, it.stem, "R_elev", maps.r_elev[0]);
             }
+            if (run.bev.enabled) {
+                const auto host = [](const torch::Tensor& m) {
+                    if (!m.defined())
+                        return std::vector<float>{};
+                    const auto c = m.to(torch::kCPU, torch::kFloat32).contiguous();
+                    return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+                };
+                write_bev_frame(run.bev, run.out, it.stem, it.bgr.rows, it.bgr.cols, host(maps.traversability[0]),
+                                host(maps.confidence[0]), host(maps.r_slope.defined() ? maps.r_slope[0] : torch::Tensor{}),
+                                host(maps.r_elev.defined() ? maps.r_elev[0] : torch::Tensor{}));
+            }
             if (!run.no_panel) {
                 const ::cv::Mat& bgr = it.bgr;
                 cv::raster<std::uint8_t> image{{bgr.rows, bgr.cols, 3}, {}};
@@ -213,6 +228,7 @@ void add_infer(CLI::App& parent)
         ->capture_default_str()
         ->check(CLI::IsMember({"npy", "png16"}));
     cmd->add_flag("--no-panel", run->no_panel, "do not write the colour panels");
+    add_bev_frame_options(*cmd, run->bev);
     cmd->callback([run] { infer(*run); });
 }
 

@@ -37,6 +37,9 @@ inline constexpr listed_command commands[] = {
      "evaluate a ViTA model file: IoU/precision/recall at 0.5, PR curves and AP per domain, for T and for P alone"},
     {"infer", module::torch,
      "run a ViTA model file on a folder of images: P, C, R_slope, R_elev, T per image and a colour panel"},
+    {"map", module::opencv,
+     "a bird's-eye traversability map over a sequence of frames with depth and poses: Nav2 map files, .npy layers,\n"
+     "a picture with the robot's path and, against a true grid, IoU/precision/recall per distance (docs/bev.md)"},
     {"model", module::torch, "the ViTA model: parameter counts of a configuration, model files"},
     {"pseudo-labels", module::opencv,
      "Geometric pseudo-labels (ViTA Sec. III-E): slope and elevation risk from depth maps and traversable masks.\n"
