@@ -241,12 +241,11 @@ void run_synth(synth_args& a)
     std::map<std::size_t, synth::sample> sheet;
     std::map<std::size_t, vita::app::geometry_maps> sheet_geometry;
     std::mutex sheet_mutex;
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
     vita::app::progress_bar bar("synth", tickets.size());
     const vita::app::png_writer writer;
-    vita::app::parallel_for(tickets.size(), a.threads, [&](std::size_t i) {
-        try {
+    vita::app::parallel_for_rethrow_first(
+        tickets.size(), a.threads,
+        [&](std::size_t i) {
             synth::sample s = synth::make_sample(d, tickets[i]);
             synth::write_sample(s, a.out + "/" + tickets[i].split, d.annotators, writer);
             records[i] = s.record;
@@ -260,15 +259,8 @@ void run_synth(synth_args& a)
                 sheet.emplace(tickets[i].index, std::move(s));
                 sheet_geometry.emplace(tickets[i].index, std::move(maps));
             }
-        } catch (...) {
-            std::lock_guard<std::mutex> lock(failure_mutex);
-            if (!failure)
-                failure = std::current_exception();
-        }
-        bar.advance();
-    });
-    if (failure)
-        std::rethrow_exception(failure);
+        },
+        [&](std::size_t) { bar.advance(); });
 
     std::vector<const synth::sample*> rows;
     for (const auto& [index, s] : sheet)

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
+#include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -32,6 +34,27 @@ void parallel_for(std::size_t n, unsigned threads, Body&& body)
     work();
     for (auto& t : pool)
         t.join();
+}
+
+/// `parallel_for` that lets every item run and then rethrows the first exception a body threw
+/// (for work where one failure fails the whole command). `after(i)` runs for every item, failed or not.
+template <class Body, class After>
+void parallel_for_rethrow_first(std::size_t n, unsigned threads, Body&& body, After&& after)
+{
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    parallel_for(n, threads, [&](std::size_t i) {
+        try {
+            body(i);
+        } catch (...) {
+            std::lock_guard<std::mutex> lock(failure_mutex);
+            if (!failure)
+                failure = std::current_exception();
+        }
+        after(i);
+    });
+    if (failure)
+        std::rethrow_exception(failure);
 }
 
 }  // namespace vita::app

@@ -3,9 +3,7 @@
 // written as the sequence folder of map_sequence.hpp with the world's true traversability grid.
 #include <algorithm>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -60,10 +58,9 @@ inline void write_sequence(const std::string& out, const synth::dataset_options&
 
     progress_bar bar("synth sequence", poses.size());
     const png_writer writer;
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    parallel_for(poses.size(), threads, [&](std::size_t i) {
-        try {
+    parallel_for_rethrow_first(
+        poses.size(), threads,
+        [&](std::size_t i) {
             const synth::frame f = synth::render(synth::at_pose(scene, poses[i]), d.render);
             const std::string id = frame_id(i);
             writer.write_rgb(out + "/images/" + id + ".png", f.width, f.height, f.rgb.data());
@@ -71,15 +68,8 @@ inline void write_sequence(const std::string& out, const synth::dataset_options&
             writer.write_gray(out + "/eval/" + id + ".png", f.width, f.height,
                               synth::to_png_levels(synth::evaluation_label(f, d.evaluation)).data());
             io::write_npy(out + "/depth/" + id + ".npy", f.depth.data(), {f.height, f.width});
-        } catch (...) {
-            std::lock_guard<std::mutex> lock(failure_mutex);
-            if (!failure)
-                failure = std::current_exception();
-        }
-        bar.advance();
-    });
-    if (failure)
-        std::rethrow_exception(failure);
+        },
+        [&](std::size_t) { bar.advance(); });
 
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     std::vector<bev::vec3> path;
