@@ -89,7 +89,7 @@ if(VITA_BUILD_TESTS)
   set(_cli $<TARGET_FILE:vita_cli>)
   set(_work ${CMAKE_CURRENT_BINARY_DIR}/cli-test)
   add_test(NAME "cli: every subcommand has --help"
-    COMMAND bash -c "set -e; ${_cli} --help; for c in corrupt data 'data check' pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2> $<$<BOOL:${VITA_HAS_TORCH}>:model> $<$<BOOL:${VITA_HAS_TORCH}>:infer> $<$<BOOL:${VITA_HAS_TORCH}>:train> $<$<BOOL:${VITA_HAS_TORCH}>:eval> $<$<BOOL:${VITA_HAS_TORCH}>:diversity>; do ${_cli} $c --help > /dev/null; done")
+    COMMAND bash -c "set -e; ${_cli} --help; for c in corrupt data 'data check' map pseudo-labels synth $<$<BOOL:${VITA_HAS_TORCH}>:sam2> $<$<BOOL:${VITA_HAS_TORCH}>:model> $<$<BOOL:${VITA_HAS_TORCH}>:infer> $<$<BOOL:${VITA_HAS_TORCH}>:train> $<$<BOOL:${VITA_HAS_TORCH}>:eval> $<$<BOOL:${VITA_HAS_TORCH}>:diversity>; do ${_cli} $c --help > /dev/null; done")
   # OpenCV and LibTorch are loaded by the commands that need them only (docs/performance.md, "Start-up")
   add_test(NAME "cli: the program loads OpenCV and LibTorch only for a command that needs them"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/loads_modules.sh ${_cli} ${_work}-loads $<BOOL:${VITA_HAS_TORCH}>)
@@ -127,6 +127,11 @@ if(VITA_BUILD_TESTS)
     set_tests_properties("cli: sam2 encode and predict write what the library computes from the checkpoint"
       PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
   endif()
+  # vita synth --sequence renders a drive with its true grid; vita map maps its evaluation labels on
+  # that grid and must reach IoU >= 0.98 over the observed cells (evaluation.json), and writes the
+  # Nav2 files and pictures; a pose file with a line too short fails with status 1 naming the line.
+  add_test(NAME "cli: synth --sequence and map: the true labels' map matches the true grid"
+    COMMAND bash -c "set -e; w=${_work}-map; rm -rf $w; ${_cli} synth --out $w/seq --sequence 6 --step 0.8 --size 96 --seed 11 --biome dry_grassland; ${_cli} map --frames $w/seq --labels $w/seq/eval --truth $w/seq/truth --out $w/map; for f in map.pgm map.yaml map.png comparison.png layers/T.npy layers/count.npy; do test -s $w/map/$f; done; python3 -c \"import json,sys; b=json.load(open('$w/map/evaluation.json'))['bins'][-1]; print(b); sys.exit(0 if b['iou'] >= 0.98 and b['tp'] > 1000 else 1)\"; head -3 $w/seq/poses.txt > $w/short.txt; echo '1.0 2 3' >> $w/short.txt; set +e; ${_cli} map --frames $w/seq --labels $w/seq/eval --poses $w/short.txt --out $w/bad 2> $w/bad.err; rc=$?; set -e; test $rc -eq 1; grep -q 'line 4' $w/bad.err")
   add_test(NAME "cli: pseudo-labels --on-error skip counts images by cause, stop names the file"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/on_error.sh ${_cli} ${_work}-on-error)
   add_test(NAME "cli: corrupt writes the ImageNet-C layout, resumably and the same for any thread count"

@@ -2,7 +2,6 @@
 // per-split folders, a JSON manifest of every generator parameter, the class table and a
 // contact sheet. Scenes are generated in parallel; the output is the same for any thread count.
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <fstream>
 #include <map>

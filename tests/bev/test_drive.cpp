@@ -97,3 +97,28 @@ TEST_CASE("the map of the true per-pixel label matches the true grid where obser
     for (std::size_t b = 0; b + 1 < rows.size(); ++b)
         CHECK(rows[b].counts.iou(vita::metrics::zero_division::zero) >= 0.95);
 }
+
+TEST_CASE("the true grid sees a tree's crown from above only below the clearance", "[bev][drive]")
+{
+    vita::synth::scene_options o;
+    o.width = o.height = 64;
+    const auto scene = vita::synth::generate_scene(11, o);  // a forest
+    auto bare = scene;
+    bare.objects.clear();  // the terrain alone
+    std::size_t crowns = 0, as_terrain = 0;
+    for (const auto& p : scene.objects) {
+        if (p.label != vita::synth::semantic_class::tree_crown)
+            continue;
+        // A point under the crown's rim, 0.7 of its smaller radius from its centre (the trunk stands at the centre).
+        const double x = p.centre.x + 0.7 * std::min(p.radii.x, p.radii.y), y = p.centre.y;
+        const double bottom = p.centre.z - p.radii.z - scene.land.ground(x, y);
+        if (bottom < 0.5)
+            continue;
+        ++crowns;
+        CHECK(!vita::synth::traversable_from_above(scene, x, y, /*clearance=*/50.0));  // the crown
+        as_terrain += vita::synth::traversable_from_above(scene, x, y, /*clearance=*/0.3) ==
+                      vita::synth::traversable_from_above(bare, x, y, 0.3);  // what lies under its rim
+    }
+    REQUIRE(crowns > 3);
+    CHECK(as_terrain >= crowns - 2);  // another object (a bush, a rock) may stand under a rim
+}
