@@ -26,7 +26,7 @@ struct sequence_options
     std::size_t frames = 0;          ///< --sequence
     double step = 0.5;               ///< metres between frames
     double truth_resolution = 0.1;   ///< cell of the true grid (m)
-    double truth_margin = 20.0;      ///< the true grid reaches this far around the path (m): the map's range
+    double truth_margin = 20.0;      ///< the true grid reaches this far ahead of and beside the path (m): the map's range
     double speed = 2.5;              ///< m/s, for the time stamps of poses.txt
 };
 
@@ -78,8 +78,10 @@ inline void write_sequence(const std::string& out, const synth::dataset_options&
         x0 = std::min(x0, t.x), x1 = std::max(x1, t.x), y0 = std::min(y0, t.y), y1 = std::max(y1, t.y);
         path.push_back(t);
     }
-    const auto grid = bev::grid_spec::centred(x1 - x0 + 2 * o.truth_margin, y1 - y0 + 2 * o.truth_margin, o.truth_resolution,
-                                              0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    // The drive heads north (+y): the grid reaches the margin ahead and to the sides, 2 m behind the start.
+    const double south = y0 - 2.0, north = y1 + o.truth_margin;
+    const auto grid = bev::grid_spec::centred(x1 - x0 + 2 * o.truth_margin, north - south, o.truth_resolution, 0.5 * (x0 + x1),
+                                              0.5 * (south + north));
     const auto truth = synth::true_traversability(scene, grid, 2.0, d.evaluation);
     io::write_npy(out + "/truth/labels.npy", truth.data(), {grid.rows, grid.cols});
     bev::write_grid(grid, out + "/truth/grid.txt");
