@@ -21,6 +21,7 @@
 #include <vita/bev/trajectory.hpp>
 #include <vita/io/npy.hpp>
 
+#include "support/backends.hpp"
 #include "support/errors.hpp"
 
 using namespace vita::bev;
@@ -436,4 +437,40 @@ TEST_CASE("pose files: TUM round trip, KITTI camera poses become robot poses, ma
     std::ofstream(dir / "scaled.txt") << "0 1 2 3 0 0 0 2\n";
     CHECK_THROWS_WITH(read_tum((dir / "scaled.txt").string()), Catch::Contains("line 1") && Catch::Contains("quaternion"));
     std::filesystem::remove_all(dir);
+}
+
+TEMPLATE_LIST_TEST_CASE("every backend's maps give the host's layers and the host's ground fit", "[bev][backends]", vita::test::all_makers)
+{
+    using T = typename TestType::scalar;
+    level_scene scene;
+    scene.size = 80, scene.f = 40;
+    scene.box[0] = 2.0, scene.box[1] = 2.4, scene.box[2] = -0.3, scene.box[3] = 0.3, scene.box[4] = 0.4;
+    scene.render();
+    std::vector<float> c(scene.t.size());
+    for (std::size_t i = 0; i < c.size(); ++i)
+        c[i] = 0.2f + 0.4f * static_cast<float>(i % 3);
+    const projection p{scene.intrinsics(), camera_mount{scene.height, 0}.extrinsics(), {}, 6.0};
+    const grid_spec grid = grid_spec::centred(12, 12, 0.2);
+    const auto maps = scene.maps();
+    const layers host = rasterise(pixel_maps<float>{maps.depth, maps.traversability, {c.data(), 80, 80}}, p, grid);
+    const auto as = [](const std::vector<float>& v) { return TestType::template make<2>(std::vector<T>(v.begin(), v.end()), {80, 80}); };
+    const layers viaBackend = rasterise(as(scene.depth), as(scene.t), as(c), p, grid);
+    CHECK(viaBackend.count == host.count);
+    for (std::size_t k = 0; k < host.count.size(); ++k)
+        if (host.known(k)) {
+            CHECK(viaBackend.traversability[k] == Approx(host.traversability[k]).margin(1e-6));
+            CHECK(viaBackend.confidence[k] == Approx(host.confidence[k]).margin(1e-6));
+        }
+
+    std::vector<T> relative(scene.depth.size()), mask(scene.depth.size());
+    for (std::size_t i = 0; i < relative.size(); ++i) {
+        const double z = scene.depth[i];
+        relative[i] = static_cast<T>(z > 0 ? (1.0 / z - 0.1) / 0.3 : 5.0);
+        mask[i] = static_cast<T>(z > 0 && scene.t[i] > 0);  // the ground: not the box
+    }
+    // 1e-5: the scene's depth is float, its ground's depth in the fit double
+    const auto fit = fit_to_ground(TestType::template make<3>(relative, {1, 80, 80}), TestType::template make<3>(mask, {1, 80, 80}),
+                                   scene.intrinsics(), p.camera_to_robot);
+    CHECK(fit[0].scale == Approx(0.3).epsilon(1e-5));
+    CHECK(fit[0].shift == Approx(0.1).epsilon(1e-5));
 }
