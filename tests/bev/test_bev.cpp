@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <tuple>
 #include <vector>
 
 #include <vita/backend/eigen.hpp>
@@ -439,7 +440,20 @@ TEST_CASE("pose files: TUM round trip, KITTI camera poses become robot poses, ma
     std::filesystem::remove_all(dir);
 }
 
-TEMPLATE_LIST_TEST_CASE("every backend's maps give the host's layers and the host's ground fit", "[bev][backends]", vita::test::all_makers)
+namespace {
+
+// One element type per backend (the host core converts to float and double itself): the full
+// backend x {float, double} product doubled this folder's compile time for no other code path.
+using bev_makers = std::tuple<vita::test::eigen_maker<float>, vita::test::xtensor_maker<double>, vita::test::vector_maker<float>
+#ifdef VITA_WITH_TORCH
+                              ,
+                              vita::test::torch_maker<double>
+#endif
+                              >;
+
+}  // namespace
+
+TEMPLATE_LIST_TEST_CASE("every backend's maps give the host's layers and the host's ground fit", "[bev][backends]", bev_makers)
 {
     using T = typename TestType::scalar;
     level_scene scene;
