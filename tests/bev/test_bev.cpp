@@ -322,6 +322,11 @@ TEST_CASE("the layers are written as .npy with NaN where unknown, and the pictur
     CHECK(std::isnan(t.values[1]));
     CHECK(vita::io::read_npy<std::int32_t>(dir + "/count.npy").values == std::vector<std::int32_t>{1, 0, 0, 1});
     CHECK(!std::filesystem::exists(dir + "/R_slope.npy"));
+    CHECK(read_grid(dir + "/grid.txt") == g);
+    std::ofstream(dir + "/grid.txt") << "resolution 0.5\ncols 1e30\nrows 2\norigin_x 0\norigin_y 0\n";
+    CHECK(vita::test::throws_exactly<vita::corrupt_file_error>([&] { read_grid(dir + "/grid.txt"); }));
+    std::ofstream(dir + "/grid.txt") << "resolution 0.5\nrows 2\norigin_x 0\norigin_y 0\n";
+    CHECK(vita::test::throws_exactly<vita::missing_key_error>([&] { read_grid(dir + "/grid.txt"); }));
     std::filesystem::remove_all(dir);
 
     const rgb_image pic = picture(map, {}, 1);

@@ -9,6 +9,7 @@
 /// vita::bev::write_layers(map.snapshot(), "out/map");   // out/map/T.npy, ...
 /// @endcode
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -50,8 +51,13 @@ inline grid_spec read_grid(const std::string& path)
             throw missing_key_error("'" + path + "' has no '" + k + "' line");
         return it->second;
     };
-    grid_spec g{get("resolution"), static_cast<std::int64_t>(get("cols")), static_cast<std::int64_t>(get("rows")), get("origin_x"),
-                get("origin_y")};
+    const auto extent = [&](const char* k) {
+        const double v = get(k);
+        if (!(v >= 1 && v <= (1 << 14) && v == std::floor(v)))
+            throw corrupt_file_error("'" + path + "' has " + k + " " + std::to_string(v) + " but expected a whole number in [1, 16384]");
+        return static_cast<std::int64_t>(v);
+    };
+    grid_spec g{get("resolution"), extent("cols"), extent("rows"), get("origin_x"), get("origin_y")};
     try {
         check(g);
     } catch (const argument_error& e) {
