@@ -2,7 +2,6 @@
 // per-split folders, a JSON manifest of every generator parameter, the class table and a
 // contact sheet. Scenes are generated in parallel; the output is the same for any thread count.
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <fstream>
 #include <map>
@@ -24,6 +23,7 @@
 #include "registry.hpp"
 #include "synth_evaluate.hpp"
 #include "synth_io.hpp"
+#include "synth_sequence.hpp"
 
 namespace {
 
@@ -41,6 +41,7 @@ struct synth_args
     unsigned threads = 0;
     bool evaluate = false;
     bool fractions_given = false;  ///< --split-fractions was passed
+    vita::app::sequence_options sequence;  ///< --sequence N: a drive instead of a dataset
 };
 
 std::vector<synth::biome> parse_biomes(const std::vector<std::string>& names)
@@ -209,6 +210,8 @@ void run_synth(synth_args& a)
 {
     auto& d = a.dataset;
     d.biomes = parse_biomes(a.biomes);
+    if (a.sequence.frames > 0)
+        return vita::app::write_sequence(a.out, d, a.sequence, a.threads);
     d.cross_domain = parse_biomes(a.cross_domain);
     if (!a.fractions_given && d.cross_domain.empty())
         a.fractions = {0.8, 0.1, 0.1};
@@ -237,12 +240,11 @@ void run_synth(synth_args& a)
     std::map<std::size_t, synth::sample> sheet;
     std::map<std::size_t, vita::app::geometry_maps> sheet_geometry;
     std::mutex sheet_mutex;
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
     vita::app::progress_bar bar("synth", tickets.size());
     const vita::app::png_writer writer;
-    vita::app::parallel_for(tickets.size(), a.threads, [&](std::size_t i) {
-        try {
+    vita::app::parallel_for_rethrow_first(
+        tickets.size(), a.threads,
+        [&](std::size_t i) {
             synth::sample s = synth::make_sample(d, tickets[i]);
             synth::write_sample(s, a.out + "/" + tickets[i].split, d.annotators, writer);
             records[i] = s.record;
@@ -256,15 +258,8 @@ void run_synth(synth_args& a)
                 sheet.emplace(tickets[i].index, std::move(s));
                 sheet_geometry.emplace(tickets[i].index, std::move(maps));
             }
-        } catch (...) {
-            std::lock_guard<std::mutex> lock(failure_mutex);
-            if (!failure)
-                failure = std::current_exception();
-        }
-        bar.advance();
-    });
-    if (failure)
-        std::rethrow_exception(failure);
+        },
+        [&](std::size_t) { bar.advance(); });
 
     std::vector<const synth::sample*> rows;
     for (const auto& [index, s] : sheet)
@@ -328,6 +323,11 @@ void add_synth(CLI::App& parent)
                     "Evaluation label: highest traversable height above the local ground (m)");
     cmd->add_option("--contact-sheet", args->sheet_scenes, "Scenes on the contact sheet (the first of each split first)");
     cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)");
+    cmd->add_option("--sequence", args->sequence.frames,
+                    "Instead of a dataset: a drive of N frames along the trail of one scene (seed --seed, the first --biome) "
+                    "with exact poses and depth, and the true traversability grid (docs/bev.md)");
+    cmd->add_option("--step", args->sequence.step, "--sequence: metres along the trail between frames");
+    cmd->add_option("--truth-resolution", args->sequence.truth_resolution, "--sequence: cell of the true grid (m)");
     cmd->add_flag("--evaluate", args->evaluate,
                   "Also compute the geometric pseudo-labels (vita::geometry) on every teacher depth map, print how well "
                   "they recover the true slope and elevation, and write evaluation.json and figure_geometry.png");
