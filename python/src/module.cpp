@@ -1,0 +1,32 @@
+// The extension module vita._vita: one submodule per C++ module, mirroring the namespaces.
+#include "bindings.hpp"
+
+#include <vita/version.hpp>
+
+namespace {
+
+/// `vita.<path>`: a submodule named as users import it (not `vita._vita.<path>`), so that classes
+/// and reprs read `vita.loss.pdt`.
+pybind11::module_ submodule(pybind11::module_& parent, const char* name, const char* doc)
+{
+    auto sub = parent.def_submodule(name, doc);
+    const std::string parent_name = parent.attr("__name__").cast<std::string>();
+    sub.attr("__name__") = (parent_name == "vita._vita" || parent_name == "_vita" ? std::string("vita") : parent_name) +
+                           "." + name;
+    return sub;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_vita, m)
+{
+    namespace vp = vita_python;
+    m.doc() = "vita: reliable traversability estimation (the C++ templates of include/vita/, bound once).";
+    m.attr("__version__") = std::to_string(VITA_VERSION_MAJOR) + "." + std::to_string(VITA_VERSION_MINOR) + "." +
+                            std::to_string(VITA_VERSION_PATCH);
+    vp::bind_errors(m);
+    auto loss = submodule(m, "loss", "vita::loss: the losses on torch.Tensor (autograd through the torch backend).");
+    vp::bind_loss(loss);
+    auto strategy = submodule(m, "strategy", "vita::strategy: the multi-hypothesis strategies and their schedules.");
+    vp::bind_strategy(strategy);
+}
