@@ -56,11 +56,13 @@ vita_project_target(vita_python)
 # One translation unit: LibTorch's and pybind11's headers are parsed once (docs/python.md: the cost).
 set_target_properties(vita_python PROPERTIES OUTPUT_NAME _vita UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/vita)
-# The package beside the extension, so that the build tree imports as is.
+# The package beside the extension (copied at every build), so that the build tree imports as is.
 file(GLOB vita_package_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vita/*.py ${CMAKE_CURRENT_SOURCE_DIR}/vita/*.pyi
   ${CMAKE_CURRENT_SOURCE_DIR}/vita/py.typed)
-foreach(file IN LISTS vita_package_files)
-  get_filename_component(name ${file} NAME)
-  configure_file(${file} ${CMAKE_BINARY_DIR}/python/vita/${name} COPYONLY)
-endforeach()
-set(VITA_PYTHON_BUILT ON PARENT_SCOPE)
+set(vita_package_copies ${vita_package_files})
+list(TRANSFORM vita_package_copies REPLACE "^${CMAKE_CURRENT_SOURCE_DIR}/vita/" "${CMAKE_BINARY_DIR}/python/vita/")
+add_custom_command(OUTPUT ${vita_package_copies}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${vita_package_files} ${CMAKE_BINARY_DIR}/python/vita/
+  DEPENDS ${vita_package_files} COMMENT "vita: the Python package into the build tree" VERBATIM)
+add_custom_target(vita_python_package DEPENDS ${vita_package_copies})
+add_dependencies(vita_python vita_python_package)

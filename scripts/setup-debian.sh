@@ -11,6 +11,7 @@ packages=(
   libtorch-dev libopenblas0-pthread        # LibTorch calls the system BLAS: OpenBLAS, not the reference BLAS
   libgloo-dev                              # headers of the Gloo that LibTorch links: c10d's ProcessGroupGloo (vita/nn/distributed)
   python3-torch python3-numpy              # optional reference rows in bench/ and fixture cross-checks
+  python3-dev pybind11-dev python3-pytest python3-tqdm  # the Python module vita (python/), its tests and examples
   # the fuzz targets of fuzz/ (scripts/fuzz.sh; test.sh's fuzz configuration); clang only
   # recommends libclang-rt-14-dev (the sanitizer and libFuzzer runtimes) and llvm-14 (llvm-symbolizer,
   # which the leak suppressions need)
@@ -20,6 +21,7 @@ if [[ "${VITA_WITH_TORCH:-AUTO}" == "OFF" ]]; then
   packages=("${packages[@]/libtorch-dev/}")
   packages=("${packages[@]/libgloo-dev/}")
   packages=("${packages[@]/python3-torch/}")
+  packages=("${packages[@]/pybind11-dev/}")
 fi
 
 missing=()

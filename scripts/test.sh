@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite on a fresh Debian 12 machine: installs what is missing, configures, builds
 # and runs ctest in two configurations:
-#   1. build/release   Release, LibTorch backend and model when LibTorch is installed (AUTO)
+#   1. build/release   Release, LibTorch backend and model when LibTorch is installed (AUTO), then
+#                      the Python tests (tests/python/, pytest) on its module build/release/python
 #   2. build/sanitize  Debug + AddressSanitizer/UndefinedBehaviorSanitizer, VITA_WITH_TORCH=OFF: the
 #                      core tests and examples (header, package and compile-fail checks run in 1)
 #   3. build/fuzz      the libFuzzer targets of fuzz/ (clang), each run for VITA_FUZZ_SMOKE_S seconds
@@ -26,6 +27,15 @@ report() {
   printf '  %-28s %5d s\n' total $((SECONDS - started))
 }
 trap report EXIT
+pytest_release() {  # the Python tests on the release build's module (pytest's 5, no tests collected, fails too)
+  local python
+  python=$(sed -n 's/^Python3_EXECUTABLE:FILEPATH=//p' "$root/build/release/CMakeCache.txt")
+  PYTHONPATH="$root/build/release/python" "$python" -m pytest -q -p no:cacheprovider "$root/tests/python" || {
+    local rc=$?
+    ((rc == 5)) && echo "vita tests: pytest collected no tests in tests/python" >&2
+    return "$rc"
+  }
+}
 phase "set-up (apt)" bash "$root/scripts/setup-debian.sh"
 jobs=${VITA_JOBS:-$(nproc)}
 configs=${VITA_TEST_CONFIGS:-release sanitize fuzz}
@@ -52,4 +62,12 @@ for config in $configs; do
   phase "$config: configure" cmake -S "$root" -B "$root/build/$config" -G Ninja "${launcher[@]}" "${args[@]}"
   phase "$config: build" cmake --build "$root/build/$config" -j "$jobs"
   phase "$config: ctest" ctest --test-dir "$root/build/$config" --output-on-failure -j "$jobs"
+  if [[ $config == release ]]; then
+    if compgen -G "$root/build/release/python/vita/_vita*.so" >/dev/null; then
+      phase "python: pytest" pytest_release
+    elif [[ ${VITA_WITH_TORCH:-AUTO} != OFF ]]; then
+      echo "vita tests: the release build has no Python module (see its configure output)" >&2
+      exit 1
+    fi
+  fi
 done

@@ -11,6 +11,7 @@ import torch as _torch  # noqa: F401  (registers torch.Tensor's type before the 
 from . import _vita
 from ._vita import *  # noqa: F401,F403  (the error classes, __version__)
 from ._vita import loss, strategy
+from . import autograd
 
 __version__ = _vita.__version__
 
