@@ -39,7 +39,11 @@ message(STATUS "vita: Python module for ${Python3_EXECUTABLE} (${Python3_VERSION
 set(vita_doc_headers
   loss/focal.hpp loss/tversky.hpp loss/pdt.hpp loss/smooth_l1.hpp loss/ssi_depth.hpp loss/bce.hpp loss/reduction.hpp
   strategy/independent.hpp strategy/wta.hpp strategy/relaxed_wta.hpp strategy/amcl.hpp strategy/weighting.hpp
-  strategy/schedule/constant.hpp strategy/schedule/exponential.hpp strategy/schedule/linear.hpp)
+  strategy/schedule/constant.hpp strategy/schedule/exponential.hpp strategy/schedule/linear.hpp
+  uncertainty/variance.hpp uncertainty/stddev.hpp uncertainty/entropy.hpp uncertainty/moments.hpp
+  uncertainty/normalization.hpp uncertainty/confidence.hpp
+  fusion/conservative_product.hpp fusion/min_of_factors.hpp fusion/semantic_only.hpp fusion/weighted_geometric_mean.hpp
+  pipeline/postprocess.hpp metrics/confusion.hpp metrics/pr_curve.hpp)
 list(TRANSFORM vita_doc_headers PREPEND ${PROJECT_SOURCE_DIR}/include/vita/)
 set(vita_docstrings ${CMAKE_CURRENT_BINARY_DIR}/generated/vita_python/docstrings.hpp)
 add_custom_command(OUTPUT ${vita_docstrings}

@@ -108,5 +108,9 @@ erased_loss as_loss(py::handle loss);
 void bind_errors(py::module_& m);
 void bind_loss(py::module_& m);
 void bind_strategy(py::module_& m);
+void bind_uncertainty(py::module_& m);
+void bind_fusion(py::module_& m);
+void bind_pipeline(py::module_& m);
+void bind_metrics(py::module_& m);
 
 }  // namespace vita_python

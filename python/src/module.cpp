@@ -29,4 +29,11 @@ PYBIND11_MODULE(_vita, m)
     vp::bind_loss(loss);
     auto strategy = submodule(m, "strategy", "vita::strategy: the multi-hypothesis strategies and their schedules.");
     vp::bind_strategy(strategy);
+    auto uncertainty = submodule(m, "uncertainty", "vita::uncertainty: uncertainty measures and the confidence.");
+    vp::bind_uncertainty(uncertainty);
+    auto fusion = submodule(m, "fusion", "vita::fusion: the traversability score fusion policies.");
+    vp::bind_fusion(fusion);
+    vp::bind_pipeline(m);  // vita.postprocess (vita::pipeline), after the policies it takes as defaults
+    auto metrics = submodule(m, "metrics", "vita::metrics: IoU, precision, recall and PR curves.");
+    vp::bind_metrics(metrics);
 }

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Generates the Python docstrings of vita from the doc comments of its C++ headers.
 
-For every `struct NAME` or `using NAME =` of the given headers that a `///` block precedes, emits
+For every `struct NAME`, `using NAME =` or free function `... NAME(` of the given headers that a `///` block precedes, emits
 `vita_python::doc::<folder>::<NAME>`, the block as plain text: `///` removed, the Doxygen math
 markers `\\f[ \\f]` and `\\f$` turned into `$$ ... $$` and `$...$`, `@code` examples marked as C++
 (their Python equivalent is in the binding's signature). A name defined twice in one folder is an
@@ -14,7 +14,9 @@ import pathlib
 import re
 import sys
 
-ENTITY = re.compile(r"^\s*(?:template\s*<[^>]*>\s*)?(?:struct|class)\s+(\w+)\b(?!\s*;)|^\s*using\s+(\w+)\s*=")
+ENTITY = re.compile(r"^\s*(?:enum\s+)?(?:struct|class)\s+(\w+)\b(?!\s*;)|^\s*using\s+(\w+)\s*="
+                    r"|^(?:inline |constexpr )*[\w:<>]+(?:\s*[&*])?\s+(\w+)\s*\(")  # a type, an alias, a free function
+TEMPLATE = re.compile(r"^\s*template\s*<.*>\s*$")
 
 
 def plain(lines):
@@ -32,9 +34,11 @@ def entities(path):
         if stripped.startswith("///"):
             block.append(stripped)
             continue
+        if TEMPLATE.match(line):  # the declaration follows on the next line
+            continue
         match = ENTITY.match(line)
         if match and block:
-            yield match.group(1) or match.group(2), plain(block)
+            yield next(g for g in match.groups() if g), plain(block)
         if stripped or not block:
             block = []
 
