@@ -112,5 +112,6 @@ void bind_uncertainty(py::module_& m);
 void bind_fusion(py::module_& m);
 void bind_pipeline(py::module_& m);
 void bind_metrics(py::module_& m);
+void bind_geometry(py::module_& m);
 
 }  // namespace vita_python

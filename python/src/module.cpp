@@ -36,4 +36,6 @@ PYBIND11_MODULE(_vita, m)
     vp::bind_pipeline(m);  // vita.postprocess (vita::pipeline), after the policies it takes as defaults
     auto metrics = submodule(m, "metrics", "vita::metrics: IoU, precision, recall and PR curves.");
     vp::bind_metrics(metrics);
+    auto geometry = submodule(m, "geometry", "vita::geometry: the geometric pseudo-labels on numpy arrays.");
+    vp::bind_geometry(geometry);
 }
