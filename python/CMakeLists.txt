@@ -57,6 +57,9 @@ file(GLOB vita_binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src
 pybind11_add_module(vita_python MODULE ${vita_binding_sources} ${vita_docstrings})
 target_include_directories(vita_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(vita_python PRIVATE vita::torch ${VITA_TORCH_PYTHON_LIBRARY})
+if(VITA_HAS_OPENCV)
+  target_link_libraries(vita_python PRIVATE vita::opencv)  # vita.data (the readers decode with OpenCV)
+endif()
 vita_project_target(vita_python)
 # One translation unit: LibTorch's and pybind11's headers are parsed once (docs/python.md: the cost).
 set_target_properties(vita_python PROPERTIES OUTPUT_NAME _vita UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0

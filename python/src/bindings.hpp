@@ -113,5 +113,7 @@ void bind_fusion(py::module_& m);
 void bind_pipeline(py::module_& m);
 void bind_metrics(py::module_& m);
 void bind_geometry(py::module_& m);
+void bind_synth(py::module_& m);
+void bind_data(py::module_& m);  // with OpenCV only (VITA_WITH_OPENCV)
 
 }  // namespace vita_python

@@ -38,4 +38,10 @@ PYBIND11_MODULE(_vita, m)
     vp::bind_metrics(metrics);
     auto geometry = submodule(m, "geometry", "vita::geometry: the geometric pseudo-labels on numpy arrays.");
     vp::bind_geometry(geometry);
+    auto synth = submodule(m, "synth", "vita::synth: the synthetic off-road world.");
+    vp::bind_synth(synth);
+#if VITA_WITH_OPENCV
+    auto data = submodule(m, "_data", "vita::data: the dataset readers (see vita.data).");
+    vp::bind_data(data);
+#endif
 }

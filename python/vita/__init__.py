@@ -10,12 +10,15 @@ import torch as _torch  # noqa: F401  (registers torch.Tensor's type before the 
 
 from . import _vita
 from ._vita import *  # noqa: F401,F403  (the error classes, __version__)
-from ._vita import fusion, geometry, loss, metrics, strategy, uncertainty
+from ._vita import fusion, geometry, loss, metrics, strategy, synth, uncertainty
 from . import autograd
+
+if hasattr(_vita, "_data"):  # built with OpenCV
+    from . import data
 
 __version__ = _vita.__version__
 
 # `import vita.loss` and `from vita.strategy import wta` work like a package's modules.
-for _module in (loss, strategy, strategy.schedule, uncertainty, fusion, metrics, geometry):
+for _module in (loss, strategy, strategy.schedule, uncertainty, fusion, metrics, geometry, synth):
     _sys.modules[_module.__name__] = _module
 del _module
