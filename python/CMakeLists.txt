@@ -54,7 +54,7 @@ add_custom_command(OUTPUT ${vita_docstrings}
   COMMENT "vita: docstrings from the doc comments" VERBATIM)
 
 file(GLOB vita_binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-pybind11_add_module(vita_python MODULE ${vita_binding_sources} ${vita_docstrings})
+pybind11_add_module(vita_python MODULE NO_EXTRAS ${vita_binding_sources} ${vita_docstrings})
 target_include_directories(vita_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(vita_python PRIVATE vita::torch ${VITA_TORCH_PYTHON_LIBRARY})
 if(VITA_HAS_OPENCV)
@@ -65,12 +65,16 @@ vita_project_target(vita_python)
 set_target_properties(vita_python PROPERTIES OUTPUT_NAME _vita UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/vita)
 # The package beside the extension (copied at every build), so that the build tree imports as is.
-file(GLOB vita_package_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vita/*.py ${CMAKE_CURRENT_SOURCE_DIR}/vita/*.pyi
-  ${CMAKE_CURRENT_SOURCE_DIR}/vita/py.typed)
-set(vita_package_copies ${vita_package_files})
-list(TRANSFORM vita_package_copies REPLACE "^${CMAKE_CURRENT_SOURCE_DIR}/vita/" "${CMAKE_BINARY_DIR}/python/vita/")
-add_custom_command(OUTPUT ${vita_package_copies}
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${vita_package_files} ${CMAKE_BINARY_DIR}/python/vita/
+file(GLOB_RECURSE vita_package_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vita/*.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/vita/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/vita/py.typed)
+set(vita_package_copies)
+set(vita_package_commands)
+foreach(file IN LISTS vita_package_files)
+  file(RELATIVE_PATH relative ${CMAKE_CURRENT_SOURCE_DIR} ${file})
+  list(APPEND vita_package_copies ${CMAKE_BINARY_DIR}/python/${relative})
+  list(APPEND vita_package_commands COMMAND ${CMAKE_COMMAND} -E copy_if_different ${file} ${CMAKE_BINARY_DIR}/python/${relative})
+endforeach()
+add_custom_command(OUTPUT ${vita_package_copies} ${vita_package_commands}
   DEPENDS ${vita_package_files} COMMENT "vita: the Python package into the build tree" VERBATIM)
 add_custom_target(vita_python_package DEPENDS ${vita_package_copies})
 add_dependencies(vita_python vita_python_package)
