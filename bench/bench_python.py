@@ -13,7 +13,9 @@ Rows (CPU time per call, median of --reps runs of --iters calls each; docs/perfo
   postprocess_fused / postprocess_generic / postprocess_eager
                       vita.postprocess on (3, 512, 512) + (2, 512, 512) float CPU tensors on each
                       path, and the same formulas written in torch eager
-  pool_2_threads      four 512x512 pseudo-label calls in a 2-thread pool vs serially (the GIL is released)
+  pool_2_threads      eight 1024x1024 pseudo-label calls in a 2-thread pool vs serially (the GIL is released),
+                      measured first, with glibc's default allocator; every other row runs after
+                      vita.keep_large_allocations_in_heap(), as the C++ benchmark programs do
 
 Usage: PYTHONPATH=build/release/python python3 bench/bench_python.py [--cxx-bench build/release/bench/bench_losses]
 """
@@ -22,6 +24,7 @@ import concurrent.futures
 import json
 import os
 import subprocess
+import tempfile
 import time
 
 import numpy as np
@@ -64,6 +67,16 @@ def main():
     parser.add_argument("--cxx-bench", default=os.path.join("build", "release", "bench", "bench_losses"))
     args = parser.parse_args()
     torch.set_num_threads(1)
+    # First, with glibc's default allocator: the thread pool (its arenas are not tuned by the call below)
+    big = vita.synth.scene(4, size=1024)
+    big_depth, big_mask = np.nan_to_num(big["teacher_inverse_depth"], nan=0.0), big["traversable"]
+    images = [big_depth * (1 + 0.01 * i) for i in range(8)]
+    serial = wall_time(lambda: [vita.geometry.pseudo_labels(d, big_mask) for d in images], args.reps)
+    with concurrent.futures.ThreadPoolExecutor(2) as pool:
+        list(pool.map(lambda d: vita.geometry.pseudo_labels(d, big_mask), images[:2]))  # the threads start
+        pooled = wall_time(lambda: list(pool.map(lambda d: vita.geometry.pseudo_labels(d, big_mask), images)),
+                           args.reps)
+    vita.keep_large_allocations_in_heap()  # as the C++ benchmark programs do; from here on
     rows = {}
 
     generator = torch.Generator().manual_seed(7)
@@ -77,10 +90,11 @@ def main():
 
     rows["pdt_python"] = cpu_time(pdt_step, 10, args.reps)
     if os.path.exists(args.cxx_bench):
-        out = subprocess.run([args.cxx_bench, "--benchmark_filter=torch_autograd", "--benchmark_format=json",
-                              f"--benchmark_repetitions={args.reps}", "--benchmark_report_aggregates_only=true"],
-                             check=True, capture_output=True, text=True).stdout
-        runs = json.loads(out)["benchmarks"]
+        with tempfile.NamedTemporaryFile(suffix=".json") as report:
+            subprocess.run([args.cxx_bench, "--benchmark_filter=torch_autograd", f"--benchmark_out={report.name}",
+                            "--benchmark_out_format=json", f"--benchmark_repetitions={args.reps}",
+                            "--benchmark_report_aggregates_only=true"], check=True, capture_output=True)
+            runs = json.load(open(report.name))["benchmarks"]
         median = next(r for r in runs if r.get("aggregate_name") == "median")
         rows["pdt_cxx"] = median["cpu_time"] * {"ms": 1e-3, "us": 1e-6, "ns": 1e-9}[median["time_unit"]]
 
@@ -98,10 +112,7 @@ def main():
     rows["postprocess_generic"] = cpu_time(lambda: vita.postprocess(sem, geo, allow_fused=False), 20, args.reps)
     rows["postprocess_eager"] = cpu_time(lambda: eager_postprocess(sem, geo), 20, args.reps)
 
-    images = [depth * (1 + 0.01 * i) for i in range(4)]
-    serial = wall_time(lambda: [vita.geometry.pseudo_labels(d, mask) for d in images], args.reps)
-    with concurrent.futures.ThreadPoolExecutor(2) as pool:
-        pooled = wall_time(lambda: list(pool.map(lambda d: vita.geometry.pseudo_labels(d, mask), images)), args.reps)
+
 
     print(f"torch {torch.__version__}, {torch.get_num_threads()} thread(s), median of {args.reps}")
     for name, seconds in rows.items():
@@ -111,7 +122,8 @@ def main():
     print(f"  pseudo-labels fixed cost / 512x512:    {rows['pseudo_labels_8'] / rows['pseudo_labels_512']:.4f}")
     print(f"  postprocess eager / fused:             {rows['postprocess_eager'] / rows['postprocess_fused']:.2f}")
     print(f"  postprocess eager / generic:           {rows['postprocess_eager'] / rows['postprocess_generic']:.2f}")
-    print(f"  4 pseudo-label calls, 2 threads vs 1:  {serial / pooled:.2f}x (wall, {os.cpu_count()} cores)")
+    print(f"  8 pseudo-label calls at 1024x1024, 2 threads vs 1: {serial / pooled:.2f}x (wall, {os.cpu_count()} cores, "
+          f"load average {os.getloadavg()[0]:.1f})")
 
 
 if __name__ == "__main__":

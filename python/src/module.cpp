@@ -1,6 +1,7 @@
 // The extension module vita._vita: one submodule per C++ module, mirroring the namespaces.
 #include "bindings.hpp"
 
+#include <vita/core/memory.hpp>
 #include <vita/version.hpp>
 
 namespace {
@@ -25,6 +26,12 @@ PYBIND11_MODULE(_vita, m)
     m.attr("__version__") = std::to_string(VITA_VERSION_MAJOR) + "." + std::to_string(VITA_VERSION_MINOR) + "." +
                             std::to_string(VITA_VERSION_PATCH);
     vp::bind_errors(m);
+    m.def(
+        "keep_large_allocations_in_heap", [] { return vita::keep_large_allocations_in_heap(); },
+        "glibc: keep freed blocks up to 256 MiB in the heap instead of unmapping them (vita::"
+        "keep_large_allocations_in_heap, which the C++ programs and benchmarks call). Returns whether it applied. "
+        "A training loop over 512x512 maps allocates and frees many 1 MiB arrays; without it each is an mmap, "
+        "a munmap and fresh page faults.");
     auto loss = submodule(m, "loss", "vita::loss: the losses on torch.Tensor (autograd through the torch backend).");
     vp::bind_loss(loss);
     auto strategy = submodule(m, "strategy", "vita::strategy: the multi-hypothesis strategies and their schedules.");
