@@ -61,7 +61,9 @@ if(VITA_HAS_OPENCV)
   target_link_libraries(vita_python PRIVATE vita::opencv)  # vita.data (the readers decode with OpenCV)
 endif()
 vita_project_target(vita_python)
-# One translation unit: LibTorch's and pybind11's headers are parsed once (docs/python.md: the cost).
+# One translation unit: LibTorch's and pybind11's headers are parsed once (docs/python.md: the cost);
+# the model's bindings (<torch/torch.h>, the SAM2 port) are a second, which compiles beside it.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/model.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 set_target_properties(vita_python PROPERTIES OUTPUT_NAME _vita UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/vita)
 # The package beside the extension (copied at every build), so that the build tree imports as is.

@@ -115,5 +115,6 @@ void bind_metrics(py::module_& m);
 void bind_geometry(py::module_& m);
 void bind_synth(py::module_& m);
 void bind_data(py::module_& m);  // with OpenCV only (VITA_WITH_OPENCV)
+void bind_model(py::module_& m);
 
 }  // namespace vita_python

@@ -47,6 +47,8 @@ PYBIND11_MODULE(_vita, m)
     vp::bind_geometry(geometry);
     auto synth = submodule(m, "synth", "vita::synth: the synthetic off-road world.");
     vp::bind_synth(synth);
+    auto nn = submodule(m, "nn", "vita::nn: the ViTA model.");
+    vp::bind_model(nn);
 #if VITA_WITH_OPENCV
     auto data = submodule(m, "_data", "vita::data: the dataset readers (see vita.data).");
     vp::bind_data(data);

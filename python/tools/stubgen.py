@@ -18,7 +18,7 @@ PACKAGE = pathlib.Path(__file__).resolve().parents[1] / "vita"
 MODULES = {"__init__.pyi": vita, "loss.pyi": vita.loss, "strategy/__init__.pyi": vita.strategy,
            "strategy/schedule.pyi": vita.strategy.schedule, "uncertainty.pyi": vita.uncertainty,
            "fusion.pyi": vita.fusion, "metrics.pyi": vita.metrics, "geometry.pyi": vita.geometry,
-           "synth.pyi": vita.synth}
+           "synth.pyi": vita.synth, "nn.pyi": vita.nn}
 SIGNATURE = re.compile(r"^(?:\d+\. )?(\w+)\((.*)\) -> (.+)$")
 TYPES = [("at::Tensor", "torch.Tensor"), ("handle", "object"), ("List[", "list["), ("Tuple[", "tuple["),
          ("Dict[", "dict["), ("float[4]", "float"), ("vita._vita._data.", "vita.data."), ("vita._data.", "vita.data."), ("vita._vita.", "vita."),
@@ -101,9 +101,9 @@ def module_stub(module):
         elif callable(attr) and type(attr).__name__ == "builtin_function_or_method":
             lines += signatures(attr, method=False) + [""]
     if module is vita:
-        public = ["autograd", "fusion", "geometry", "loss", "metrics", "strategy", "synth", "uncertainty"]
+        public = ["autograd", "fusion", "geometry", "loss", "metrics", "nn", "strategy", "synth", "uncertainty"]
         public += ["data"] if hasattr(vita, "data") else []
-        lines += [f"from . import {m} as {m}" for m in public] + ["", "__version__: str", ""]
+        lines += [f"from . import {m} as {m}" for m in public] + ["", "__version__: str", "ViTA = nn.ViTA", ""]
     return "\n".join(lines).rstrip() + "\n"
 
 

@@ -10,7 +10,7 @@ import torch as _torch  # noqa: F401  (registers torch.Tensor's type before the 
 
 from . import _vita
 from ._vita import *  # noqa: F401,F403  (the error classes, __version__)
-from ._vita import fusion, geometry, loss, metrics, strategy, synth, uncertainty
+from ._vita import fusion, geometry, loss, metrics, nn, strategy, synth, uncertainty
 from . import autograd
 
 if hasattr(_vita, "_data"):  # built with OpenCV
@@ -19,6 +19,8 @@ if hasattr(_vita, "_data"):  # built with OpenCV
 __version__ = _vita.__version__
 
 # `import vita.loss` and `from vita.strategy import wta` work like a package's modules.
-for _module in (loss, strategy, strategy.schedule, uncertainty, fusion, metrics, geometry, synth):
+for _module in (loss, strategy, strategy.schedule, uncertainty, fusion, metrics, geometry, synth, nn):
     _sys.modules[_module.__name__] = _module
 del _module
+
+ViTA = nn.ViTA

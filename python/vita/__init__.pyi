@@ -49,9 +49,11 @@ from . import fusion as fusion
 from . import geometry as geometry
 from . import loss as loss
 from . import metrics as metrics
+from . import nn as nn
 from . import strategy as strategy
 from . import synth as synth
 from . import uncertainty as uncertainty
 from . import data as data
 
 __version__: str
+ViTA = nn.ViTA
