@@ -5,6 +5,7 @@ import os
 import pathlib
 import subprocess
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -93,23 +94,27 @@ def test_an_empty_mask_is_a_degenerate_ground_plane_and_the_fallback_fits_the_pr
         vita.geometry.pseudo_labels(np.zeros_like(d), mask)
 
 
+def loop_rate_while(work):
+    """Iterations per second of a Python loop in this thread while `work` runs in another one: high
+    where `work` releases the GIL, near zero where it holds it."""
+    done, ticks = threading.Event(), 0
+    worker = threading.Thread(target=lambda: (work(), done.set()))
+    start = time.perf_counter()
+    worker.start()
+    while not done.is_set():
+        ticks += 1
+    elapsed = time.perf_counter() - start
+    worker.join()
+    return ticks / elapsed, elapsed
+
+
 def test_the_gil_is_released_while_labelling():
     d, mask = ground(h=1024, w=1024)
-    running, done, ticks = threading.Event(), threading.Event(), [0]
-
-    def label():
-        running.set()
-        for _ in range(3):
-            vita.geometry.pseudo_labels(d, mask)
-        done.set()
-
-    worker = threading.Thread(target=label)
-    worker.start()
-    running.wait()
-    while not done.is_set():  # runs only while the worker does not hold the GIL
-        ticks[0] += 1
-    worker.join()
-    assert ticks[0] > 10000, ticks
+    labelling, seconds = loop_rate_while(lambda: [vita.geometry.pseudo_labels(d, mask) for _ in range(5)])
+    sleeping, _ = loop_rate_while(lambda: time.sleep(seconds))  # releases the GIL by definition
+    holding, _ = loop_rate_while(lambda: sum(range(3 * 10**7)))  # a C loop that holds it: the method's control
+    assert labelling > 0.2 * sleeping, (labelling, sleeping)
+    assert holding < 0.2 * sleeping, (holding, sleeping)
 
 
 def test_a_thread_pool_gives_the_serial_results():
