@@ -9,8 +9,8 @@
 # The interpreter: one that imports torch (a user's pyenv or venv often lacks it; then Debian's).
 set(vita_python_candidates ${Python3_EXECUTABLE})
 if(NOT Python3_EXECUTABLE)
-  find_program(vita_path_python NAMES python3 NO_CACHE)
-  set(vita_python_candidates ${vita_path_python} /usr/bin/python3)
+  find_program(VITA_PATH_PYTHON NAMES python3)
+  set(vita_python_candidates ${VITA_PATH_PYTHON} /usr/bin/python3)
 endif()
 set(vita_python "")
 foreach(candidate IN LISTS vita_python_candidates)

@@ -27,6 +27,8 @@ std::vector<loss_eraser>& loss_erasers()
     return erasers;
 }
 
+std::optional<tensor> optional_tensor(const tensor* valid) { return valid ? std::optional<tensor>(*valid) : std::nullopt; }
+
 template <class Loss>
 tensor per_image(const Loss& loss, const tensor& x, const tensor& target, const std::optional<tensor>& valid)
 {
@@ -71,12 +73,10 @@ void add_loss_calls(py::class_<Loss>& cls)
                                return valid ? loss.per_image(x, y, *valid) : loss.per_image(x, y);
                            },
                            [loss](const tensor& x, const tensor& y, const tensor* valid) {
-                               return value_and_grad(loss, x, y, valid ? std::optional<tensor>(*valid) : std::nullopt);
+                               return value_and_grad(loss, x, y, optional_tensor(valid));
                            }};
     });
 }
-
-std::optional<tensor> optional_tensor(const tensor* valid) { return valid ? std::optional<tensor>(*valid) : std::nullopt; }
 
 }  // namespace
 

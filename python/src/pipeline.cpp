@@ -62,14 +62,22 @@ bool fused_eligible(const tensor& semantic, const tensor& geometric)
            (semantic.dim() == 3 || semantic.dim() == 4);
 }
 
+/// The hypothesis axis of (K, H, W) or (B, K, H, W) logits.
+int hypothesis_axis(const tensor& semantic) { return semantic.dim() == 3 ? 0 : 1; }
+
+/// R_slope and R_elev = σ(G), as the post-processing computes them.
+std::pair<tensor, tensor> risks(const tensor& geometric, int axis)
+{
+    const auto risk = torch::sigmoid(geometric);
+    return {risk.select(axis, 0), risk.select(axis, 1)};
+}
+
 template <class Post>
 postprocess_maps run_generic(const Post& post, const tensor& semantic, const tensor& geometric)
 {
     auto r = post(semantic, geometric);
-    const int axis = semantic.dim() == 3 ? 0 : 1;
-    const auto risk = torch::sigmoid(geometric);
-    return {r.probability, r.uncertainty, r.confidence, risk.select(axis, 0), risk.select(axis, 1), r.traversability,
-            "generic"};
+    auto [r_slope, r_elev] = risks(geometric, hypothesis_axis(semantic));
+    return {r.probability, r.uncertainty, r.confidence, r_slope, r_elev, r.traversability, "generic"};
 }
 
 template <class T, class Post>
@@ -77,14 +85,12 @@ postprocess_maps run_fused(const Post& post, const tensor& semantic, const tenso
 {
     const vita::shape_t shape(semantic.sizes().begin(), semantic.sizes().end());
     auto r = post.fused(semantic.data_ptr<T>(), geometric.data_ptr<T>(), shape);
+    const int axis = hypothesis_axis(semantic);
     std::vector<std::int64_t> maps(shape.begin(), shape.end());
-    maps.erase(maps.begin() + (semantic.dim() == 3 ? 0 : 1));
-    const int axis = semantic.dim() == 3 ? 0 : 1;
-    const auto risk = torch::sigmoid(geometric);
+    maps.erase(maps.begin() + axis);
+    auto [r_slope, r_elev] = risks(geometric, axis);
     return {adopt(std::move(r.probability), maps), adopt(std::move(r.uncertainty), maps),
-            adopt(std::move(r.confidence), maps),  risk.select(axis, 0),
-            risk.select(axis, 1),                  adopt(std::move(r.traversability), maps),
-            "fused"};
+            adopt(std::move(r.confidence), maps), r_slope, r_elev, adopt(std::move(r.traversability), maps), "fused"};
 }
 
 template <class Measure, class Fusion>
