@@ -80,3 +80,11 @@ add_custom_command(OUTPUT ${vita_package_copies} ${vita_package_commands}
   DEPENDS ${vita_package_files} COMMENT "vita: the Python package into the build tree" VERBATIM)
 add_custom_target(vita_python_package DEPENDS ${vita_package_copies})
 add_dependencies(vita_python vita_python_package)
+
+# The C++ side of tests/python/test_reference.py: the same templates called from C++ on the same inputs.
+if(VITA_BUILD_TESTS)
+  add_executable(vita_python_reference ${PROJECT_SOURCE_DIR}/tests/python/reference.cpp)
+  target_link_libraries(vita_python_reference PRIVATE vita::torch)
+  vita_project_target(vita_python_reference)
+  set_target_properties(vita_python_reference PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endif()
