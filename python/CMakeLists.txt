@@ -44,7 +44,7 @@ set(vita_doc_headers
   uncertainty/normalization.hpp uncertainty/confidence.hpp
   fusion/conservative_product.hpp fusion/min_of_factors.hpp fusion/semantic_only.hpp fusion/weighted_geometric_mean.hpp
   pipeline/postprocess.hpp metrics/confusion.hpp metrics/pr_curve.hpp
-  geometry/pseudo_labels.hpp geometry/depth_kind.hpp)
+  geometry/pseudo_labels.hpp geometry/depth_kind.hpp geometry/plane_fit.hpp)
 list(TRANSFORM vita_doc_headers PREPEND ${PROJECT_SOURCE_DIR}/include/vita/)
 set(vita_docstrings ${CMAKE_CURRENT_BINARY_DIR}/generated/vita_python/docstrings.hpp)
 add_custom_command(OUTPUT ${vita_docstrings}

@@ -76,24 +76,41 @@ Labeler configured(Labeler labeler, const labeler_settings& s)
     return labeler;
 }
 
+/// The labeler of the settings' projection with the plane fit `fit`, on the host views (no GIL).
+template <class T, class Fit>
+vita::geometry::pseudo_labels_result<vita::geometry::image<T>> run(const host_image<T>& depth,
+                                                                   const host_image<std::uint8_t>& mask,
+                                                                   const labeler_settings& s, const Fit& fit)
+{
+    namespace g = vita::geometry;
+    py::gil_scoped_release release;
+    if (s.intrinsics) {
+        const auto [fx, fy, cx, cy] = *s.intrinsics;
+        auto labeler = configured(g::pseudo_labeler<g::pinhole, Fit>{}, s);
+        labeler.projection = g::pinhole{fx, fy, cx, cy};
+        labeler.plane_fit = fit;
+        return labeler(depth.view, mask.view);
+    }
+    auto labeler = configured(g::pseudo_labeler<g::pseudo_3d, Fit>{}, s);
+    labeler.plane_fit = fit;
+    return labeler(depth.view, mask.view);
+}
+
 template <class T>
-py::dict label(const py::array& depth_array, const py::array& mask_array, const labeler_settings& s)
+py::dict label(const py::array& depth_array, const py::array& mask_array, const labeler_settings& s,
+               py::handle plane_fit)
 {
     namespace g = vita::geometry;
     const auto depth = host_view<T>(depth_array, "depth");
     const auto mask = host_view<std::uint8_t>(mask_array, "traversable");
     g::pseudo_labels_result<g::image<T>> r;
-    {
-        py::gil_scoped_release release;
-        if (s.intrinsics) {
-            const auto [fx, fy, cx, cy] = *s.intrinsics;
-            auto labeler = configured(g::metric_pseudo_labeler{}, s);
-            labeler.projection = g::pinhole{fx, fy, cx, cy};
-            r = labeler(depth.view, mask.view);
-        } else {
-            r = configured(g::paper_pseudo_labeler{}, s)(depth.view, mask.view);
-        }
-    }
+    if (py::isinstance<g::least_squares>(plane_fit))
+        r = run(depth, mask, s, plane_fit.cast<g::least_squares>());
+    else if (py::isinstance<g::irls>(plane_fit))
+        r = run(depth, mask, s, plane_fit.cast<g::irls>());
+    else
+        throw py::type_error("argument 'plane_fit' is a " + py::cast<std::string>(py::repr(py::type::of(plane_fit))) +
+                             "; expected vita.geometry.least_squares() or vita.geometry.irls()");
     py::dict out;
     out["slope"] = to_numpy(std::move(r.slope));
     out["elevation"] = to_numpy(std::move(r.elevation));
@@ -121,11 +138,15 @@ void bind_geometry(py::module_& m)
         .value("median", g::scale_rule::median, "d' = d / median(d) over valid pixels")
         .value("none", g::scale_rule::none, "d as given (metric depth with intrinsics: h in metres)");
 
+    policy_class<g::least_squares>(m, "least_squares", doc::geometry::least_squares);
+    policy_class<g::irls>(m, "irls", doc::geometry::irls, param<g::irls>("iterations", &g::irls::iterations),
+                          param<g::irls>("tukey_c", &g::irls::tukey_c));
+
     const g::paper_pseudo_labeler defaults{};
     m.def(
         "pseudo_labels",
         [](const py::array& depth, const py::array& traversable, g::depth_kind depth_kind,
-           std::optional<std::array<double, 4>> intrinsics, g::scale_rule scale, double beta,
+           std::optional<std::array<double, 4>> intrinsics, py::handle plane_fit, g::scale_rule scale, double beta,
            std::optional<double> depth_quantum, bool fallback) {
             const labeler_settings s{depth_kind, intrinsics, scale, beta, depth_quantum, fallback};
             const auto dtype = depth.dtype();
@@ -133,14 +154,14 @@ void bind_geometry(py::module_& m)
                 throw py::value_error("argument 'traversable' has dtype " + dtype_name(traversable) +
                                       "; expected uint8 or bool (non-zero = traversable)");
             if (dtype.is(py::dtype::of<float>()))
-                return label<float>(depth, traversable, s);
+                return label<float>(depth, traversable, s, plane_fit);
             if (dtype.is(py::dtype::of<double>()))
-                return label<double>(depth, traversable, s);
+                return label<double>(depth, traversable, s, plane_fit);
             throw py::value_error("argument 'depth' has dtype " + dtype_name(depth) +
                                   "; expected float32 or float64");
         },
         py::arg("depth"), py::arg("traversable"), py::arg("depth_kind") = defaults.input, py::arg("intrinsics") = py::none(),
-        py::arg("scale") = defaults.scale, py::arg("beta") = defaults.beta, py::arg("depth_quantum") = py::none(),
+        py::arg("plane_fit") = defaults.plane_fit, py::arg("scale") = defaults.scale, py::arg("beta") = defaults.beta, py::arg("depth_quantum") = py::none(),
         py::arg("fallback") = false, doc::geometry::pseudo_labeler);
 }
 

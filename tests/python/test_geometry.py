@@ -68,6 +68,20 @@ def test_metric_depth_with_intrinsics():
     assert r["slope"][20:, :].max() < 1e-3
 
 
+def test_the_robust_plane_fit_is_not_lifted_by_a_mislabelled_obstacle():
+    d, mask = ground(block=False)
+    d[10:30, 10:50] += 0.3  # a large obstacle inside the traversable mask lifts the least-squares plane
+    plain = vita.geometry.pseudo_labels(d, mask)
+    robust = vita.geometry.pseudo_labels(d, mask, plane_fit=vita.geometry.irls(iterations=10))
+    assert robust["elevation"][15:25, 20:40].mean() > plain["elevation"][15:25, 20:40].mean() + 0.03
+    assert robust["elevation"][40:].max() < 1e-3 and plain["elevation"][40:].max() < 1e-3
+    assert repr(vita.geometry.irls()) == "vita.geometry.irls(iterations=10, tukey_c=4.685)"
+    with pytest.raises(vita.ArgumentError, match="'iterations'"):
+        vita.geometry.pseudo_labels(d, mask, plane_fit=vita.geometry.irls(iterations=0))
+    with pytest.raises(TypeError, match="argument 'plane_fit'"):
+        vita.geometry.pseudo_labels(d, mask, plane_fit="irls")
+
+
 def test_bad_arrays_raise_value_errors_naming_the_argument():
     d, mask = ground()
     with pytest.raises(ValueError, match="argument 'depth' is neither C- nor F-contiguous"):
