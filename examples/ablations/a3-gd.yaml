@@ -6,7 +6,7 @@ image_size: 512
 prompt_tokens: 4
 semantic_tokens: 1
 geometric_tokens: 2
-cross_modal: joint
+cross_modal: separate   # no CMT in A3 (Table III): the geometric tokens run in their own pass
 aux_depth: true
 aux_depth_channels: 64
 fusion: conservative_product

@@ -162,6 +162,28 @@ TEST_CASE("A4 blocks the cross-modal flow: a geometric token changes the semanti
     CHECK_THROWS_WITH(joint->transformer(e, pe, q, torch::ones({8, 8}, torch::kBool)), Contains("token_mask"));
 }
 
+TEST_CASE("A3 has no cross-modal interaction: the semantic token never changes the geometric logits",
+          "[nn][vita]")
+{
+    torch::NoGradGuard no_grad;
+    torch::manual_seed(6);
+    // The a3-gd preset's token layout on the micro trunk (one semantic, two geometric tokens).
+    const auto a3 = vn::preset("a3-gd-cpu").model;
+    const auto options = micro(a3.semantic_tokens(), a3.geometric_tokens()).cross_modal(a3.cross_modal());
+    vn::VitaModel model(options), control(micro(1, 2));  // control: the same tokens in one joint pass
+    copy_weights(*model, *control);
+    model->eval();
+    control->eval();
+    const auto x = torch::randn({1, 3, 64, 64});
+    const auto before = model->forward(x), before_control = control->forward(x);
+    for (auto* m : {&model, &control})
+        (*m)->semantic_tokens->weight.add_(torch::randn_like((*m)->semantic_tokens->weight));
+    const auto after = model->forward(x), after_control = control->forward(x);
+    CHECK(torch::equal(before.geometric_logits, after.geometric_logits));
+    CHECK_FALSE(torch::equal(before.semantic_logits, after.semantic_logits));
+    CHECK_FALSE(torch::allclose(before_control.geometric_logits, after_control.geometric_logits));
+}
+
 namespace {
 
 /// A user-defined fusion policy (examples/02 style): the geometric factor alone.
@@ -284,6 +306,9 @@ TEST_CASE("configurations: presets validate, key/value round trip, impossible va
     }
     CHECK(vn::preset("a1-genie-cpu").encoder == s2::model_size::tiny);
     CHECK(vn::preset("a4-su-gd").model.cross_modal() == vn::cross_modal::separate);
+    CHECK(vn::preset("a3-gd").model.cross_modal() == vn::cross_modal::separate);
+    CHECK(vn::preset("a3-gd-cpu").model.cross_modal() == vn::cross_modal::separate);
+    CHECK(vn::preset("a5-vita-cpu").model.cross_modal() == vn::cross_modal::joint);
     CHECK(vn::preset("a5-vita").fusion == vn::fusion_policy::conservative_product);
     CHECK(vn::preset("a2-su").fusion == vn::fusion_policy::semantic_only);
     CHECK_THROWS_WITH(vn::preset("a6"), Contains("names no preset: 'a6'"));

@@ -185,7 +185,7 @@ std::string to_string(E e)
 /// |---|---|---|---|---|---|---|---|
 /// | a1-genie | 4 | 1 | 0 | – | no | SAM2 mask loss (focal α .25 γ 2 ×20 + Dice ×1) | P (`semantic_only`, C ≡ 1) |
 /// | a2-su | 4 | 3 | 0 | – | no | PDT | C·P (`semantic_only`) |
-/// | a3-gd | 4 | 1 | 2 | joint | yes | SAM2 mask loss | P·(1 − (R_s+R_e)/2) (`conservative_product`, C ≡ 1) |
+/// | a3-gd | 4 | 1 | 2 | separate | yes | SAM2 mask loss | P·(1 − (R_s+R_e)/2) (`conservative_product`, C ≡ 1) |
 /// | a4-su-gd | 4 | 3 | 2 | separate | yes | PDT | C·P·(1 − (R_s+R_e)/2) |
 /// | a5-vita | 4 | 3 | 2 | joint | yes | PDT | C·P·(1 − (R_s+R_e)/2) |
 inline std::vector<std::string> preset_names()
@@ -215,7 +215,9 @@ inline std::optional<VitaConfig> find_preset(const std::string& name)
     if (base != "a1-genie" && !semantic_uncertainty && !geometry)
         return std::nullopt;
     c.model.semantic_tokens(semantic_uncertainty ? 3 : 1).geometric_tokens(geometry ? 2 : 0).aux_depth(geometry);
-    c.model.cross_modal(base == "a4-su-gd" ? cross_modal::separate : cross_modal::joint);
+    // Table III lists the CMT only for A5: A3 and A4 run their token groups in separate passes
+    // (A1 and A2 have no geometric tokens, for which `joint` is the only reading).
+    c.model.cross_modal(geometry && base != "a5-vita" ? cross_modal::separate : cross_modal::joint);
     if (!semantic_uncertainty) {
         c.loss.perspectives = {sam2_mask_perspective()};
         c.loss.tversky_eps = 0.5;
