@@ -112,7 +112,9 @@ public:
             check_tensor(prompts.boxes, "boxes", {"B", "4"});
             check_extent(prompts.boxes, "boxes", 1, "last", 4);
             const auto box_coords = prompts.boxes.to(torch::kFloat32).reshape({-1, 2, 2});
-            const auto box_labels = torch::tensor({2, 3}, torch::kInt64).repeat({box_coords.size(0), 1});
+            // On the boxes' device: a CPU tensor here failed the cat below for prompts on CUDA.
+            const auto box_labels =
+                torch::tensor({2, 3}, box_coords.options().dtype(torch::kInt64)).repeat({box_coords.size(0), 1});
             if (prompts.point_coords.defined()) {
                 p.point_coords = torch::cat({box_coords, prompts.point_coords.to(torch::kFloat32)}, 1);
                 p.point_labels = torch::cat({box_labels, prompts.point_labels.to(torch::kInt64)}, 1);
