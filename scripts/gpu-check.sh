@@ -97,12 +97,23 @@ args=(--out "$out")
 ((quick)) && args+=(--model micro --warmup 1 --iterations 2 --batches 1,2 --train-batch 2)
 if command -v nvidia-smi >/dev/null && gpu=$(nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader 2>/dev/null); then
   note "nvidia-smi: ${gpu//$'\n'/; }"
-  args+=(--device-name "$(head -1 <<<"$gpu" | cut -d, -f1)")
+  args+=(--device-name "$(head -1 <<<"$gpu" | cut -d, -f1)" --require-cuda 1)
+  expect_cuda=ON
+else
+  expect_cuda=OFF
 fi
 t0=$SECONDS
 "$runner" "${args[@]}" "${runner_args[@]}" 2>&1 | tee "$out/run.log"
 rc=${PIPESTATUS[0]}
 note "the runner took $((SECONDS - t0)) s and exited with $rc"
+if [[ -f $out/gpu-check.json ]]; then
+  if verdict=$(cmake -DREPORT="$out/gpu-check.json" -DEXPECT_CUDA=$expect_cuda -P "$root/tools/gpu_check/check_report.cmake" 2>&1); then
+    note "check_report.cmake (EXPECT_CUDA=$expect_cuda): every check present, every figure finite"
+  else
+    note "check_report.cmake (EXPECT_CUDA=$expect_cuda) rejects the report: $(grep -v '^CMake Error' <<<"$verdict" | tr -s ' \n' ' ')"
+    ((rc)) || rc=1
+  fi
+fi
 
 if [[ -f $out/gpu-check.md ]]; then
   { echo; echo "## How it ran"; echo; printf -- '- %s\n' "${notes[@]}"; } >>"$out/gpu-check.md"

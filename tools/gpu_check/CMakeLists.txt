@@ -74,6 +74,15 @@ if(VITA_BUILD_TESTS)
             -P "${CMAKE_CURRENT_SOURCE_DIR}/check_report.cmake")
   set_tests_properties("gpu-check: the script's CPU path runs every check on the micro model" PROPERTIES
     TIMEOUT 300 FIXTURES_SETUP vita_gpu_check_report)
+  # On a machine with a GPU the script passes --require-cuda: a LibTorch that sees none fails there.
+  add_test(NAME "gpu-check: with --require-cuda, a machine without CUDA fails every check instead of skipping"
+    COMMAND vita_gpu_check --out "${CMAKE_CURRENT_BINARY_DIR}/require-cuda" --model micro --warmup 1 --iterations 1
+            --batches 1 --train-batch 1 --require-cuda 1)
+  set_tests_properties("gpu-check: with --require-cuda, a machine without CUDA fails every check instead of skipping"
+    PROPERTIES PASS_REGULAR_EXPRESSION "parity +failed +[0-9.]+ s +--require-cuda: no CUDA device")
+  add_test(NAME "gpu-check: a bad runner option is named" COMMAND vita_gpu_check --out "${_out}-bad" --batches 1,0)
+  set_tests_properties("gpu-check: a bad runner option is named" PROPERTIES
+    PASS_REGULAR_EXPRESSION "argument '--batches' is '1,0'; expected positive integers")
   set_tests_properties("gpu-check: the CPU path's JSON has every check, CUDA ones skipped with a reason, finite CPU figures"
     PROPERTIES FIXTURES_REQUIRED vita_gpu_check_report)
 endif()

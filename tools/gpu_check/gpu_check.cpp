@@ -3,6 +3,7 @@
 //
 //   vita_gpu_check --out DIR [--model paper|micro] [--warmup N] [--iterations N]
 //                  [--batches 1,8,32] [--train-batch N] [--sam2-size S] [--seed N] [--device-name NAME]
+//                  [--require-cuda 1]
 //
 // The checks (each one entry of DIR/gpu-check.json and a section of DIR/gpu-check.md):
 //  1. parity         CUDA vs CPU, fp32 with TF32 off, same random weights: SAM2's image path
@@ -66,6 +67,7 @@ struct options
     std::int64_t sam2_size = 0;  // 0: 1024 (SAM2's own input) for paper, the model's size for micro
     std::uint64_t seed = 0;
     std::string device_name;  // the GPU's name for the report (nvidia-smi's)
+    bool require_cuda = false;  // a GPU is there (nvidia-smi says so): no CUDA is a failure, not a skip
     double parity_tolerance = 1e-3;  // max |CUDA − CPU| / max |CPU| per output, fp32 without TF32
     double bf16_tolerance = 5e-2;    // ‖g_bf16 − g_fp32‖ / ‖g_fp32‖
     std::string command;
@@ -549,12 +551,14 @@ options parse(int argc, char** argv)
             o.sam2_size = positive();
         else if (flag == "--device-name")
             o.device_name = v;
+        else if (flag == "--require-cuda")
+            o.require_cuda = positive() != 0;
         else if (flag == "--seed")
             o.seed = static_cast<std::uint64_t>(positive());
         else
             throw vita::argument_error("argument '" + flag +
                                        "' is unknown; expected --out, --model, --warmup, --iterations, --batches, "
-                                       "--train-batch, --sam2-size, --device-name or --seed");
+                                       "--train-batch, --sam2-size, --device-name, --require-cuda or --seed");
     }
     if (o.out.empty())
         throw vita::argument_error("argument '--out' is missing; expected the folder for gpu-check.json and gpu-check.md");
@@ -628,6 +632,10 @@ int main(int argc, char** argv)
             r.status = gc::outcome::error;
             r.reason = e.what();
             r.reason = r.reason.substr(0, r.reason.find('\n'));  // c10 errors append a backtrace
+        }
+        if (ctx.o.require_cuda && !ctx.cuda && r.status == gc::outcome::skipped) {
+            r.status = gc::outcome::failed;  // a GPU machine whose LibTorch sees no GPU: the check did not run
+            r.reason = "--require-cuda: " + r.reason;
         }
         const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::printf("vita_gpu_check: %-13s %-7s %6.1f s  %s\n", r.id.c_str(), gc::to_string(r.status), sec,
