@@ -80,7 +80,7 @@ struct context
     vm::VitaConfig config;
     bool cuda = false;
     int cuda_devices = 0;
-    torch::Device device = torch::kCPU;  // CUDA:0 when there is one
+    torch::Device device = torch::kCPU;  // where the checks run: CUDA:0 when there is one, else the CPU
     std::string no_cuda_reason;
 };
 
@@ -128,6 +128,22 @@ vm::VitaTargets random_targets(std::int64_t b, std::int64_t s, const torch::Devi
     for (auto* x : {&t.label, &t.slope, &t.elev, &t.geometry_valid, &t.depth})
         *x = x->to(device);
     return t;
+}
+
+/// A fresh a5-vita of the configuration (seeded by `seed`) on the check's device (CUDA:0, else the CPU).
+vm::VitaModel model_on_device(const context& ctx, std::uint64_t seed)
+{
+    torch::manual_seed(seed);
+    vm::VitaModel model(ctx.config.model);
+    model->to(ctx.device);
+    return model;
+}
+
+/// A random training batch of `b` images with every target, on the check's device.
+vt::VitaBatch random_batch(const context& ctx, std::int64_t b)
+{
+    const auto s = ctx.config.model.image_size();
+    return {torch::randn({b, 3, s, s}).to(ctx.device), random_targets(b, s, ctx.device)};
 }
 
 double max_abs(const torch::Tensor& t) { return t.abs().max().item<double>(); }
@@ -299,13 +315,9 @@ gc::check_result check_bf16(const context& ctx)
 {
     gc::check_result r{"bf16",
                        "a5-vita under bf16 autocast: forward, and one training step with every loss term vs fp32"};
-    const auto s = ctx.config.model.image_size();
     const auto b = ctx.o.train_batch;
-    torch::manual_seed(ctx.o.seed + 2);
-    vm::VitaModel model(ctx.config.model);
-    const auto device = ctx.cuda ? ctx.device : torch::Device(torch::kCPU);
-    model->to(device);
-    const vt::VitaBatch batch{torch::randn({b, 3, s, s}).to(device), random_targets(b, s, device)};
+    auto model = model_on_device(ctx, ctx.o.seed + 2);
+    const auto batch = random_batch(ctx, b);
 
     if (!ctx.cuda) {  // the fp32 step on the CPU, for its figures
         add_terms(r, "cpu.fp32.", trainer_step(model, ctx.config, step_options(b, vita::train::precision::float32), batch));
@@ -374,11 +386,9 @@ gc::check_result check_inference(const context& ctx)
 {
     gc::check_result r{"inference", "images/s of forward + infer (P, C, R, T), CUDA events after warm-up, peak memory"};
     const auto s = ctx.config.model.image_size();
-    torch::manual_seed(ctx.o.seed + 3);
-    vm::VitaModel model(ctx.config.model);
+    const auto& device = ctx.device;
+    auto model = model_on_device(ctx, ctx.o.seed + 3);
     model->eval();
-    const auto device = ctx.cuda ? ctx.device : torch::Device(torch::kCPU);
-    model->to(device);
     const std::string where = ctx.cuda ? "cuda." : "cpu.";
     if (ctx.cuda)
         r.add("cuda.timed_with_events", gc::timed_with_events());
@@ -434,6 +444,17 @@ gc::check_result check_inference(const context& ctx)
                    (r.reason.empty() ? "" : "; " + r.reason);
         return r;
     }
+    // The aim, reported rather than enforced (it is an H100 figure; the status is about running).
+    double best = 0;
+    std::int64_t best_batch = 0;
+    for (const auto& [name, v] : r.figures)
+        for (const auto b : ctx.o.batches)
+            if (name == "cuda.bf16.batch" + std::to_string(b) + ".images_per_s" && v > best) {
+                best = v;
+                best_batch = b;
+            }
+    r.reason = (r.reason.empty() ? "" : r.reason + "; ") + "best bf16: " + std::to_string(static_cast<long long>(best)) +
+               " images/s at batch " + std::to_string(best_batch) + " (the aim on an H100: >= 200)";
     r.status = gc::outcome::passed;
     return r;
 }
@@ -444,27 +465,23 @@ gc::check_result check_inference(const context& ctx)
 gc::check_result check_training(const context& ctx)
 {
     gc::check_result r{"training", "images/s of a Trainer step (bf16 autocast on CUDA) at the training batch"};
-    const auto s = ctx.config.model.image_size();
     const auto b = ctx.o.train_batch;
-    torch::manual_seed(ctx.o.seed + 4);
-    vm::VitaModel model(ctx.config.model);
-    const auto device = ctx.cuda ? ctx.device : torch::Device(torch::kCPU);
-    model->to(device);
+    auto model = model_on_device(ctx, ctx.o.seed + 4);
     const auto precision = ctx.cuda ? vita::train::precision::bfloat16 : vita::train::precision::float32;
     auto t = step_options(b, precision);
     t.grad_clip = vita::train::train_options{}.grad_clip;  // as in training
     vt::Trainer trainer(model, ctx.config, t, 1000);
-    const vt::VitaBatch batch{torch::randn({b, 3, s, s}).to(device), random_targets(b, s, device)};
-    gc::reset_peak_memory(device);
+    const auto batch = random_batch(ctx, b);
+    gc::reset_peak_memory(ctx.device);
     vt::StepReport last;
-    const double sec = gc::seconds_per_call(device, std::min(ctx.o.warmup, 2), ctx.o.iterations,
+    const double sec = gc::seconds_per_call(ctx.device, std::min(ctx.o.warmup, 2), ctx.o.iterations,
                                             [&] { last = trainer.step({batch}); });
     const std::string key = std::string(ctx.cuda ? "cuda.bf16" : "cpu.fp32") + ".batch" + std::to_string(b);
     r.add(key + ".images_per_s", static_cast<double>(b) / sec);
     r.add(key + ".ms_per_step", 1e3 * sec);
     r.add(key + ".last_loss", last.total);
     if (ctx.cuda && gc::has_peak_memory())
-        r.add(key + ".peak_mib", gc::peak_memory_mib(device));
+        r.add(key + ".peak_mib", gc::peak_memory_mib(ctx.device));
     if (!ctx.cuda) {
         r.status = gc::outcome::skipped;
         r.reason = ctx.no_cuda_reason + "; an fp32 step on the CPU ran";

@@ -53,7 +53,7 @@ struct check_result
     std::string id;     ///< "parity", "bf16", "inference", "training", "data_parallel"
     std::string title;  ///< one line saying what it measures
     outcome status = outcome::skipped;
-    std::string reason;  ///< why it failed, was skipped or threw; empty when passed
+    std::string reason;  ///< why it failed, was skipped or threw; for a passed check a note, or empty
     std::vector<std::pair<std::string, double>> figures;
     std::vector<profile_row> profile;  ///< the top operators or kernels (inference check)
 
