@@ -61,7 +61,7 @@ cuda_include() {
 }
 
 build_runner() {
-  local generator=() launcher=() t0=$SECONDS
+  local generator=() launcher=() t0=$SECONDS built=0
   command -v ninja >/dev/null && generator=(-G Ninja)
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   local common=(-S "$root/tools/gpu_check" "${generator[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=Release)
@@ -77,15 +77,34 @@ build_runner() {
     cmake "${common[@]}" -B "$build" "-DVITA_GPU_CHECK_TORCH_DIR=$torch_dir" "-DVITA_GPU_CHECK_CXX11_ABI=$abi" \
       "-DVITA_GPU_CHECK_CUDA_INCLUDE=$inc" >>"$out/build.log" 2>&1 || { note "configure failed (build.log)"; return 1; }
   fi
-  if ! cmake --build "$build" -j "$jobs" >>"$out/build.log" 2>&1; then
-    # The one part that needs the CUDA runtime's headers is the peak-memory reading: without it.
-    note "the build failed (build.log); again without the CUDA headers (no peak memory)"
-    cmake "$build" -DCMAKE_CXX_FLAGS=-DVITA_GPU_CHECK_NO_CUDA_HEADERS=1 >>"$out/build.log" 2>&1 &&
-      cmake --build "$build" -j "$jobs" >>"$out/build.log" 2>&1 || { note "the build failed again (build.log)"; return 1; }
-  fi
+  # Optional parts, dropped one after the other if the build fails against this LibTorch: the
+  # data-parallel check (c10d's headers), then the peak-memory reading (the CUDA runtime's headers).
+  local flags=("$dp_flags" "-DVITA_GPU_CHECK_NO_DATA_PARALLEL=1"
+               "-DVITA_GPU_CHECK_NO_DATA_PARALLEL=1 -DVITA_GPU_CHECK_NO_CUDA_HEADERS=1") f
+  for f in "${flags[@]}"; do
+    [[ $f == "$dp_flags" ]] || note "the build failed (build.log); again with CXXFLAGS '$f'"
+    if cmake "$build" "-DCMAKE_CXX_FLAGS=$f" >>"$out/build.log" 2>&1 && cmake --build "$build" -j "$jobs" >>"$out/build.log" 2>&1; then
+      built=1
+      break
+    fi
+  done
+  ((built)) || { note "no build succeeded (build.log)"; return 1; }
   runner="$build/vita_gpu_check"
   note "built $runner with $(c++ --version 2>/dev/null | head -1) against LibTorch through $mode in $((SECONDS - t0)) s, $jobs jobs"
 }
+
+# The GPUs, and with 2 or more, NCCL for the data-parallel check (USE_C10D_NCCL and nccl.h).
+gpu="" gpus=0 dp_flags=""
+if command -v nvidia-smi >/dev/null && gpu=$(nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader 2>/dev/null); then
+  gpus=$(grep -c . <<<"$gpu")
+  note "nvidia-smi: ${gpu//$'\n'/; }"
+fi
+if ((gpus >= 2)); then
+  for d in "$torch_dir"/../nvidia/nccl/include /usr/include /usr/local/cuda/include; do
+    [[ -f $d/nccl.h ]] && { dp_flags="-DUSE_C10D_NCCL -I$d"; break; }
+  done
+  [[ -n $dp_flags ]] || note "$gpus GPUs but no nccl.h found: the data-parallel check will say it lacks NCCL"
+fi
 
 : >"$out/build.log"
 if [[ -z $runner ]]; then
@@ -95,8 +114,7 @@ fi
 # --- run ------------------------------------------------------------------------------------------
 args=(--out "$out")
 ((quick)) && args+=(--model micro --warmup 1 --iterations 2 --batches 1,2 --train-batch 2)
-if command -v nvidia-smi >/dev/null && gpu=$(nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader 2>/dev/null); then
-  note "nvidia-smi: ${gpu//$'\n'/; }"
+if ((gpus >= 1)); then
   args+=(--device-name "$(head -1 <<<"$gpu" | cut -d, -f1)" --require-cuda 1)
   expect_cuda=ON
 else

@@ -22,7 +22,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   endif()
   get_filename_component(_vita_root "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
   add_executable(vita_gpu_check gpu_check.cpp)
-  target_include_directories(vita_gpu_check PRIVATE "${_vita_root}/include")
+  target_include_directories(vita_gpu_check PRIVATE "${_vita_root}/include" "${_vita_root}/apps/vita")
   target_compile_definitions(vita_gpu_check PRIVATE VITA_WITH_TORCH=1)
   set(VITA_GPU_CHECK_TORCH_DIR "" CACHE PATH "a torch wheel's package folder: build from its files, without find_package(Torch)")
   if(VITA_GPU_CHECK_TORCH_DIR)
@@ -59,6 +59,7 @@ endif()
 
 # Inside vita's build.
 add_executable(vita_gpu_check gpu_check.cpp)
+target_include_directories(vita_gpu_check PRIVATE "${PROJECT_SOURCE_DIR}/apps/vita")  # launch.hpp: run_workers
 target_link_libraries(vita_gpu_check PRIVATE vita::torch)
 vita_project_target(vita_gpu_check)
 
@@ -80,6 +81,16 @@ if(VITA_BUILD_TESTS)
             --batches 1 --train-batch 1 --require-cuda 1)
   set_tests_properties("gpu-check: with --require-cuda, a machine without CUDA fails every check instead of skipping"
     PROPERTIES PASS_REGULAR_EXPRESSION "parity +failed +[0-9.]+ s +--require-cuda: no CUDA device")
+  # Check 5's logic with 2 Gloo ranks on the CPU (on a device it is NCCL on 2+ GPUs); needs Gloo's
+  # headers, as tests/distributed/ does.
+  find_path(VITA_GLOO_INCLUDE_DIR gloo/context.h)
+  if(VITA_GLOO_INCLUDE_DIR)
+    add_test(NAME "gpu-check: the data-parallel check's 2 Gloo ranks take the step of 1 process"
+      COMMAND vita_gpu_check --out "${CMAKE_CURRENT_BINARY_DIR}/gloo" --model micro --warmup 1 --iterations 1
+              --batches 1 --train-batch 2 --data-parallel gloo)
+    set_tests_properties("gpu-check: the data-parallel check's 2 Gloo ranks take the step of 1 process" PROPERTIES
+      PASS_REGULAR_EXPRESSION "data_parallel +passed" FAIL_REGULAR_EXPRESSION "data_parallel +(failed|error)" TIMEOUT 300)
+  endif()
   add_test(NAME "gpu-check: a bad runner option is named" COMMAND vita_gpu_check --out "${_out}-bad" --batches 1,0)
   set_tests_properties("gpu-check: a bad runner option is named" PROPERTIES
     PASS_REGULAR_EXPRESSION "argument '--batches' is '1,0'; expected positive integers")

@@ -3,7 +3,7 @@
 //
 //   vita_gpu_check --out DIR [--model paper|micro] [--warmup N] [--iterations N]
 //                  [--batches 1,8,32] [--train-batch N] [--sam2-size S] [--seed N] [--device-name NAME]
-//                  [--require-cuda 1]
+//                  [--require-cuda 1] [--data-parallel gloo|off]
 //
 // The checks (each one entry of DIR/gpu-check.json and a section of DIR/gpu-check.md):
 //  1. parity         CUDA vs CPU, fp32 with TF32 off, same random weights: SAM2's image path
@@ -26,6 +26,7 @@
 #include <ctime>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -49,6 +50,20 @@
 #include "report.hpp"
 #include "timing.hpp"
 
+// The data-parallel check: c10d (Gloo, and NCCL where built with USE_C10D_NCCL) and the launcher
+// of the `vita` program. VITA_GPU_CHECK_NO_DATA_PARALLEL builds without them (scripts/gpu-check.sh
+// retries so if they do not compile against the LibTorch at hand).
+#if !defined(VITA_GPU_CHECK_NO_DATA_PARALLEL)
+#define VITA_GPU_CHECK_DATA_PARALLEL 1
+#include <vita/nn/distributed/context.hpp>
+#include <vita/nn/distributed/gradient_reducer.hpp>
+#include <vita/nn/distributed/launch_environment.hpp>
+
+#include "launch.hpp"  // apps/vita/launch.hpp: run_workers
+#else
+#define VITA_GPU_CHECK_DATA_PARALLEL 0
+#endif
+
 namespace {
 
 namespace gc = vita::gpu_check;
@@ -68,6 +83,9 @@ struct options
     std::uint64_t seed = 0;
     std::string device_name;  // the GPU's name for the report (nvidia-smi's)
     bool require_cuda = false;  // a GPU is there (nvidia-smi says so): no CUDA is a failure, not a skip
+    std::string data_parallel;  // "" (auto: NCCL with 2+ GPUs), "gloo" (2 CPU ranks: the CPU test), "off"
+    std::string dp_worker;      // set in the ranks that check 5 starts: their output folder
+    double dp_tolerance = 1e-5;  // max |2 ranks − 1 process| / max |1 process| over the weights, fp32
     double parity_tolerance = 1e-3;  // max |CUDA − CPU| / max |CPU| per output, fp32 without TF32
     double bf16_tolerance = 5e-2;    // ‖g_bf16 − g_fp32‖ / ‖g_fp32‖
     std::string command;
@@ -496,18 +514,151 @@ gc::check_result check_training(const context& ctx)
 // ---------------------------------------------------------------------------------------------
 // 5. Data-parallel equality over NCCL
 // ---------------------------------------------------------------------------------------------
-gc::check_result check_data_parallel(const context& ctx)
+#if VITA_GPU_CHECK_DATA_PARALLEL
+namespace dist = vita::nn::distributed;
+
+/// Calls `f(from, to)` for every target tensor of `from` and the same field of `to`.
+template <class From, class To, class F>
+void for_each_target(From& from, To& to, F f)
 {
-    gc::check_result r{"data_parallel", "NCCL data-parallel step on 2+ GPUs equals one process with the global batch"};
+    f(from.label, to.label);
+    f(from.slope, to.slope);
+    f(from.elev, to.elev);
+    f(from.geometry_valid, to.geometry_valid);
+    f(from.depth, to.depth);
+}
+
+/// The data-parallel step's global batch (2 ranks × `train_batch` images), the same in every
+/// process: drawn on the CPU from its own seed.
+vt::VitaBatch global_batch(const context& ctx, const torch::Device& device)
+{
+    torch::manual_seed(ctx.o.seed + 5);
+    const auto b = 2 * ctx.o.train_batch, s = ctx.config.model.image_size();
+    const auto t = random_targets(b, s, torch::kCPU);
+    vt::VitaBatch batch{torch::randn({b, 3, s, s}).to(device), {}};
+    for_each_target(t, batch.targets, [&](const torch::Tensor& x, torch::Tensor& y) { y = x.to(device); });
+    return batch;
+}
+
+/// Rows [first, first + n) of every tensor of `b`.
+vt::VitaBatch rows(const vt::VitaBatch& b, std::int64_t first, std::int64_t n)
+{
+    vt::VitaBatch out{b.image.narrow(0, first, n), {}};
+    for_each_target(b.targets, out.targets, [&](const torch::Tensor& x, torch::Tensor& y) { y = x.narrow(0, first, n); });
+    return out;
+}
+
+/// One fp32 Trainer step from the seeded initial weights; with `job`, the gradients are averaged
+/// over its ranks (the trainer's gradient hook). Returns the weights after the step, flattened,
+/// as float64 on the CPU.
+torch::Tensor step_weights(const context& ctx, const torch::Device& device, const vt::VitaBatch& batch,
+                           dist::context* job)
+{
+    torch::manual_seed(ctx.o.seed + 6 + (job ? static_cast<std::uint64_t>(job->rank()) : 0));  // ranks differ...
+    vm::VitaModel model(ctx.config.model);
+    model->to(device);
+    if (job)
+        job->broadcast(*model);  // ...until rank 0's weights reach every rank
+    auto t = step_options(batch.image.size(0), vita::train::precision::float32);
+    t.grad_clip = vita::train::train_options{}.grad_clip;
+    vt::Trainer trainer(model, ctx.config, t, 1);
+    std::unique_ptr<dist::gradient_reducer> reducer;
+    if (job) {
+        reducer = std::make_unique<dist::gradient_reducer>(*job, *model);
+        trainer.on_gradients([&] { reducer->reduce(); });
+    }
+    trainer.step({batch});
+    std::vector<torch::Tensor> flat;
+    for (const auto& p : model->parameters())
+        flat.push_back(p.detach().to(torch::kCPU, torch::kFloat64).reshape({-1}));
+    return torch::cat(flat);
+}
+
+/// A rank of the data-parallel check: its half of the global batch, gradients averaged over the job.
+int data_parallel_worker(const context& ctx, const dist::launch_environment& env)
+{
+    dist::process_group_options pg;
+    pg.backend = ctx.o.data_parallel == "gloo" ? "gloo" : "nccl";
+    pg.timeout = std::chrono::milliseconds(120000);
+    auto job = dist::context::create(env, pg);
+    const auto device = pg.backend == "nccl" ? job.device() : torch::Device(torch::kCPU);
+    const auto b = ctx.o.train_batch;
+    const auto mine = rows(global_batch(ctx, device), job.rank() * b, b);
+    const auto w = step_weights(ctx, device, mine, &job);
+    torch::save(w, ctx.o.dp_worker + "/weights.rank" + std::to_string(job.rank()) + ".pt");
+    job.barrier();
+    return 0;
+}
+#endif
+
+gc::check_result check_data_parallel(const context& ctx, int argc, char** argv)
+{
+    gc::check_result r{"data_parallel", "a data-parallel step on 2 ranks (NCCL on 2+ GPUs) equals 1 process with the global batch"};
+    const bool gloo = ctx.o.data_parallel == "gloo";
     r.add(std::string(ctx.cuda ? "cuda" : "cpu") + ".cuda_devices", ctx.cuda_devices);
     r.status = gc::outcome::skipped;
-    if (ctx.cuda_devices < 2)
+    if (ctx.o.data_parallel == "off") {
+        r.reason = "--data-parallel off";
+        return r;
+    }
+    if (!gloo && ctx.cuda_devices < 2) {
         r.reason = "this machine has " + std::to_string(ctx.cuda_devices) +
                    " CUDA device(s); NCCL data-parallel equality needs 2 or more";
-    else
-        r.reason = std::to_string(ctx.cuda_devices) +
-                   " CUDA devices, but this runner has no multi-process NCCL check yet: the Gloo equality of "
-                   "tests/distributed/check_equivalence.sh is the tested one";
+        return r;
+    }
+#if VITA_GPU_CHECK_DATA_PARALLEL
+    if (!gloo && !VITA_DISTRIBUTED_HAS_NCCL) {
+        r.reason = std::to_string(ctx.cuda_devices) + " CUDA devices, but the runner was built without NCCL "
+                   "(USE_C10D_NCCL; scripts/gpu-check.sh defines it where nvidia-smi counts 2 or more GPUs)";
+        return r;
+    }
+    const auto device = gloo ? torch::Device(torch::kCPU) : ctx.device;
+    const auto where = std::string(gloo ? "cpu.gloo." : "cuda.nccl.");
+    const auto one = step_weights(ctx, device, global_batch(ctx, device), nullptr);
+
+    // The 2 ranks: this program again, with the launcher's RANK, WORLD_SIZE, ... (apps/vita/launch.hpp).
+    const auto dir = ctx.o.out + "/data-parallel";
+    ::mkdir(dir.c_str(), 0755);
+    std::vector<std::string> args(argv, argv + argc);
+    args.insert(args.end(), {"--dp-worker", dir});
+    if (gloo)
+        args.insert(args.end(), {"--data-parallel", "gloo"});
+    std::vector<char*> cargs;
+    for (auto& a : args)
+        cargs.push_back(a.data());
+    cargs.push_back(nullptr);
+    vita::app::launch_options l;
+    l.grace = std::chrono::milliseconds(30000);
+    const int rc = vita::app::run_workers(static_cast<int>(args.size()), cargs.data(), 2, l);
+    if (rc != 0) {
+        r.status = gc::outcome::failed;
+        r.reason = "the 2-rank job exited with " + std::to_string(rc) + " (its ranks' messages are in run.log)";
+        return r;
+    }
+    torch::Tensor w0, w1;
+    torch::load(w0, dir + "/weights.rank0.pt");
+    torch::load(w1, dir + "/weights.rank1.pt");
+    torch::manual_seed(ctx.o.seed + 6);  // the initial weights of rank 0 (= those of the one process)
+    vm::VitaModel initial(ctx.config.model);
+    std::vector<torch::Tensor> flat;
+    for (const auto& p : initial->parameters())
+        flat.push_back(p.detach().to(torch::kFloat64).reshape({-1}));
+    const double ranks = max_abs_diff(w0, w1), vs_one = max_abs_diff(w0, one) / max_abs(one);
+    const double moved = max_abs_diff(one, torch::cat(flat));
+    r.add(where + "ranks.max_abs_diff", ranks);
+    r.add(where + "vs_one_process.relative", vs_one);
+    r.add(where + "step.max_abs_change", moved);
+    const bool ok = ranks == 0 && vs_one <= ctx.o.dp_tolerance && moved > 0;
+    r.status = ok ? gc::outcome::passed : gc::outcome::failed;
+    if (!ok)
+        r.reason = "rank 0 vs rank 1: " + std::to_string(ranks) + " (expected 0); vs 1 process: " +
+                   std::to_string(vs_one) + " (expected <= " + std::to_string(ctx.o.dp_tolerance) +
+                   "); the step changed the weights by " + std::to_string(moved) + " (expected > 0)";
+#else
+    (void)argc;
+    (void)argv;
+    r.reason = "the runner was built without the data-parallel check (VITA_GPU_CHECK_NO_DATA_PARALLEL)";
+#endif
     return r;
 }
 
@@ -570,15 +721,21 @@ options parse(int argc, char** argv)
             o.device_name = v;
         else if (flag == "--require-cuda")
             o.require_cuda = positive() != 0;
+        else if (flag == "--data-parallel")
+            o.data_parallel = v;
+        else if (flag == "--dp-worker")
+            o.dp_worker = v;
         else if (flag == "--seed")
             o.seed = static_cast<std::uint64_t>(positive());
         else
             throw vita::argument_error("argument '" + flag +
                                        "' is unknown; expected --out, --model, --warmup, --iterations, --batches, "
-                                       "--train-batch, --sam2-size, --device-name, --require-cuda or --seed");
+                                       "--train-batch, --sam2-size, --device-name, --require-cuda, --data-parallel or --seed");
     }
     if (o.out.empty())
         throw vita::argument_error("argument '--out' is missing; expected the folder for gpu-check.json and gpu-check.md");
+    if (!o.data_parallel.empty() && o.data_parallel != "gloo" && o.data_parallel != "off")
+        throw vita::argument_error("argument '--data-parallel' is '" + o.data_parallel + "'; expected 'gloo' or 'off'");
     if (o.model != "paper" && o.model != "micro")
         throw vita::argument_error("argument '--model' is '" + o.model + "'; expected 'paper' or 'micro'");
     return o;
@@ -632,12 +789,26 @@ int main(int argc, char** argv)
     if (ctx.cuda)  // the name needs the CUDA runtime's headers: the script passes nvidia-smi's
         rep.device = ctx.o.device_name.empty() ? "CUDA device 0" : ctx.o.device_name;
 
+#if VITA_GPU_CHECK_DATA_PARALLEL
+    if (!ctx.o.dp_worker.empty()) {  // a rank started by check 5
+        try {
+            const auto env = vita::nn::distributed::launch_environment::from_env();
+            if (!env)
+                throw vita::argument_error("argument '--dp-worker' is for the ranks that the data-parallel check starts");
+            return data_parallel_worker(ctx, *env);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "vita_gpu_check data-parallel rank: %s\n", e.what());
+            return 1;
+        }
+    }
+#endif
     using check = std::function<gc::check_result(const context&)>;
-    const std::vector<std::pair<std::string, check>> checks{{"parity", check_parity},
-                                                            {"bf16", check_bf16},
-                                                            {"inference", check_inference},
-                                                            {"training", check_training},
-                                                            {"data_parallel", check_data_parallel}};
+    const std::vector<std::pair<std::string, check>> checks{
+        {"parity", check_parity},
+        {"bf16", check_bf16},
+        {"inference", check_inference},
+        {"training", check_training},
+        {"data_parallel", [&](const context& c) { return check_data_parallel(c, argc, argv); }}};
     int status = 0;
     for (const auto& [id, run] : checks) {
         const auto t0 = std::chrono::steady_clock::now();
