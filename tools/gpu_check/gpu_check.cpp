@@ -13,7 +13,10 @@
 //  3. inference      images/s of model forward + `infer` (P, C, R, T) at each batch, fp32 and bf16,
 //                    CUDA events after warm-up, peak memory, the top kernels of one profiled call
 //  4. training       images/s of a bf16 Trainer step at the training batch (train_options' 4)
-//  5. data_parallel  NCCL data-parallel equality needs 2+ GPUs: skipped, with the count, on fewer
+//  5. data_parallel  2 ranks (this program again, NCCL, one GPU each) take a Trainer step on halves
+//                    of the global batch with gradient_reducer; 1 process takes it on the whole:
+//                    the weights must agree. Needs 2+ GPUs (skipped with the count on fewer);
+//                    `--data-parallel gloo` runs it with 2 Gloo ranks on the CPU (a ctest does)
 // Without CUDA each check runs its CPU side (the CPU reference, an fp32 step, CPU throughput and
 // profile) and reports the CUDA part as skipped with the reason. `--model micro` is the
 // test-sized twin (the micro Hiera trunk at 64², D = 32) that ctest runs in seconds.
@@ -25,6 +28,7 @@
 #include <cstdio>
 #include <ctime>
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <sstream>
@@ -33,6 +37,7 @@
 #include <vector>
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <torch/torch.h>
 #include <torch/version.h>
@@ -87,7 +92,9 @@ struct options
     std::string dp_worker;      // set in the ranks that check 5 starts: their output folder
     double dp_tolerance = 1e-5;  // max |2 ranks − 1 process| / max |1 process| over the weights, fp32
     double parity_tolerance = 1e-3;  // max |CUDA − CPU| / max |CPU| per output, fp32 without TF32
-    double bf16_tolerance = 5e-2;    // ‖g_bf16 − g_fp32‖ / ‖g_fp32‖
+    // ‖g_bf16 − g_fp32‖ / ‖g_fp32‖: bf16 keeps 8 significant bits (a relative 4e-3 per rounding), and
+    // the backward pass of the B+ trunk chains some 30 blocks of them: a few 1e-2 is bf16, 1e-1 a fault
+    double bf16_tolerance = 1e-1;
     std::string command;
 };
 
@@ -617,8 +624,18 @@ gc::check_result check_data_parallel(const context& ctx, int argc, char** argv)
     const auto one = step_weights(ctx, device, global_batch(ctx, device), nullptr);
 
     // The 2 ranks: this program again, with the launcher's RANK, WORLD_SIZE, ... (apps/vita/launch.hpp).
-    const auto dir = ctx.o.out + "/data-parallel";
-    ::mkdir(dir.c_str(), 0755);
+    // The ranks' weights go to a temporary folder, not --out: at B+ they are 0.6 GB per rank.
+    const auto dir = (std::filesystem::temp_directory_path() / ("vita_gpu_check_dp." + std::to_string(::getpid()))).string();
+    std::filesystem::create_directories(dir);
+    struct remove_at_exit
+    {
+        std::string path;
+        ~remove_at_exit()
+        {
+            std::error_code ignored;
+            std::filesystem::remove_all(path, ignored);
+        }
+    } cleanup{dir};
     std::vector<std::string> args(argv, argv + argc);
     args.insert(args.end(), {"--dp-worker", dir});
     if (gloo)
