@@ -78,9 +78,10 @@ build_runner() {
       "-DVITA_GPU_CHECK_CUDA_INCLUDE=$inc" >>"$out/build.log" 2>&1 || { note "configure failed (build.log)"; return 1; }
   fi
   # Optional parts, dropped one after the other if the build fails against this LibTorch: the
-  # data-parallel check (c10d's headers), then the peak-memory reading (the CUDA runtime's headers).
+  # data-parallel check (c10d's headers), then the peak-memory reading (the CUDA runtime's
+  # headers) and the profile (Kineto's C++ API).
   local flags=("$dp_flags" "-DVITA_GPU_CHECK_NO_DATA_PARALLEL=1"
-               "-DVITA_GPU_CHECK_NO_DATA_PARALLEL=1 -DVITA_GPU_CHECK_NO_CUDA_HEADERS=1") f
+               "-DVITA_GPU_CHECK_NO_DATA_PARALLEL=1 -DVITA_GPU_CHECK_NO_CUDA_HEADERS=1 -DVITA_GPU_CHECK_NO_PROFILER=1") f
   for f in "${flags[@]}"; do
     [[ $f == "$dp_flags" ]] || note "the build failed (build.log); again with CXXFLAGS '$f'"
     if cmake "$build" "-DCMAKE_CXX_FLAGS=$f" >>"$out/build.log" 2>&1 && cmake --build "$build" -j "$jobs" >>"$out/build.log" 2>&1; then

@@ -18,7 +18,10 @@
 
 #include <torch/torch.h>
 
+// VITA_GPU_CHECK_NO_PROFILER builds without the profile (scripts/gpu-check.sh's last fallback).
+#if !defined(VITA_GPU_CHECK_NO_PROFILER)
 #include <torch/csrc/autograd/profiler_kineto.h>
+#endif
 
 #include <c10/core/Event.h>
 #include <c10/core/impl/VirtualGuardImpl.h>
@@ -170,6 +173,12 @@ struct profile_summary
 /// LibTorch built without Kineto).
 inline profile_summary profile(const torch::Device& device, std::size_t top, const std::function<void()>& f)
 {
+#if defined(VITA_GPU_CHECK_NO_PROFILER)
+    (void)device;
+    (void)top;
+    (void)f;
+    throw vita::argument_error("the runner was built without the profiler (VITA_GPU_CHECK_NO_PROFILER)");
+#else
     namespace tp = torch::autograd::profiler;
     const tp::ProfilerConfig config(tp::ProfilerState::KINETO);
     std::set<tp::ActivityType> activities{tp::ActivityType::CPU};
@@ -210,6 +219,7 @@ inline profile_summary profile(const torch::Device& device, std::size_t top, con
     for (auto& r : s.rows)
         r.share = s.total_ms > 0 ? r.total_ms / s.total_ms : 0;
     return s;
+#endif
 }
 
 }  // namespace vita::gpu_check
