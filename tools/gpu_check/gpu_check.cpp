@@ -128,16 +128,6 @@ vm::VitaConfig micro_config()
                                       "the micro configuration");
 }
 
-/// Single-image SAM2 on the trunk, neck and decoder width of `c` at input side `size`.
-s2::Sam2ImageModelOptions sam2_of(const vm::VitaConfig& c, std::int64_t size)
-{
-    const auto& m = c.model;
-    return s2::Sam2ImageModelOptions(m.trunk(), m.neck())
-        .transformer(m.transformer())
-        .mask_decoder(s2::MaskDecoderOptions(m.hidden_dim()))
-        .image_size(size);
-}
-
 /// Random targets at (b, s, s) with every supervised term active: labels with an ignored band,
 /// pseudo-labels with invalid pixels, teacher depth with NaN holes (the loss must mask them).
 vm::VitaTargets random_targets(std::int64_t b, std::int64_t s, const torch::Device& device)
@@ -212,7 +202,9 @@ gc::check_result check_parity(const context& ctx)
     // SAM2's image path: encoder, then the decoder prompted with one click and one box.
     torch::manual_seed(ctx.o.seed);
     const auto size = ctx.o.sam2_size;
-    s2::Sam2ImageModel sam2(sam2_of(ctx.config, size));
+    // SAM2 itself (its decoder as build_sam2 makes it) on the configuration's trunk and width:
+    // SAM2.1 Hiera-B+ for the paper's model.
+    s2::Sam2ImageModel sam2(s2::sam2_options_for_trunk(ctx.config.model.trunk(), ctx.config.model.hidden_dim(), size));
     sam2->eval();
     const auto image = torch::randn({1, 3, size, size});
     const auto f = static_cast<float>(size);
