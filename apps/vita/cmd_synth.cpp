@@ -41,6 +41,8 @@ struct synth_args
     unsigned threads = 0;
     bool evaluate = false;
     bool fractions_given = false;  ///< --split-fractions was passed
+    double annotator_bias = 0.0;    ///< added to every annotator's boundary shift
+    double annotator_spread = 1.0;  ///< multiplies every annotator's own boundary shift
     vita::app::sequence_options sequence;  ///< --sequence N: a drive instead of a dataset
 };
 
@@ -213,6 +215,9 @@ void run_synth(synth_args& a)
     if (a.sequence.frames > 0)
         return vita::app::write_sequence(a.out, d, a.sequence, a.threads);
     d.cross_domain = parse_biomes(a.cross_domain);
+    vita::check_arg(a.annotator_spread >= 0, "annotator-spread", "is " + std::to_string(a.annotator_spread) + " but must be >= 0");
+    for (auto& an : d.annotators)  // the range of the result is checked with the dataset options
+        an.boundary_shift = an.boundary_shift * a.annotator_spread + a.annotator_bias;
     if (!a.fractions_given && d.cross_domain.empty())
         a.fractions = {0.8, 0.1, 0.1};
     vita::check_arg(a.fractions.size() == 3 || a.fractions.size() == 4, "split-fractions",
@@ -313,6 +318,13 @@ void add_synth(CLI::App& parent)
     cmd->add_option("--fog-probability", d.scene.appearance.fog_probability, "Chance of fog per scene");
     cmd->add_option("--low-light-probability", d.scene.appearance.low_light_probability,
                     "Chance of dusk light with sensor noise per scene");
+    cmd->add_option("--annotator-bias", args->annotator_bias,
+                    "Added to every annotator's boundary shift (fraction of the image width; > 0: labels dilated, "
+                    "over-labelling traversability)");
+    cmd->add_option("--annotator-spread", args->annotator_spread,
+                    "Multiplies the annotators' own boundary shifts (conservative -0.012, neutral 0, liberal +0.012)");
+    cmd->add_option("--hill-probability", d.scene.terrain.hill_probability, "Chance of a hillside beside the trail");
+    cmd->add_option("--bank-probability", d.scene.terrain.bank_probability, "Chance of a raised bank on the other side");
     cmd->add_option("--object-density", d.scene.objects.density, "Multiplier of the biome's number of trees, bushes and rocks");
     cmd->add_option("--teacher-distortion", d.teacher.distortion, "Smooth relative distortion of the simulated depth teacher");
     cmd->add_option("--teacher-noise", d.teacher.noise, "Per-pixel noise of the teacher before its blur, relative to its range");
