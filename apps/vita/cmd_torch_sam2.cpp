@@ -376,10 +376,10 @@ void pretrain(pretrain_run run)
             throw argument_error("argument '--resume': '" + last.string() + "' does not exist (nothing to resume)");
         std::ifstream in(run_json);
         const auto j = nlohmann::json::parse(in, nullptr, false);
-        if (j.is_discarded())
+        if (j.is_discarded() || !j.contains("run"))
             throw io_error("'" + run_json.string() + "' is missing or not the run description that vita sam2 pretrain writes");
         const auto threads = run.threads;
-        run.from_json(j);
+        run.from_json(j["run"]);
         run.threads = threads;
     } else {
         if (run.config.empty())

@@ -21,9 +21,14 @@ sed -e 's/embed_dim: 48/embed_dim: 16/' -e 's/num_pos_feats: 128/num_pos_feats: 
     -e 's/dim: 128/dim: 32/' -e 's/backbone_channel_list: \[384, 192, 96, 48\]/backbone_channel_list: [128, 64, 32, 16]/' \
     -e 's/image_size: 128/image_size: 64/' -e 's/feat_sizes: \[8, 8\]/feat_sizes: [4, 4]/' "$micro" > "$work/micro.yaml"
 grep -q "d_model: 32" "$work/micro.yaml"
-pretrain() {
-  "$vita" sam2 pretrain --config "$work/micro.yaml" --steps 6 --warmup 1 --batch-size 2 --masks-per-image 3 \
-    --corrections 1 --mask-only 1 --eval-scenes 1 --log-every 1 --threads 1 --seed 4 "$@"
+steps=6
+evals=1
+exec_pretrain=0
+pretrain() {  # with exec_pretrain=1 (in a subshell) the program replaces the shell, so that $! is its pid
+  local run=()
+  ((exec_pretrain)) && run=(exec)
+  "${run[@]}" "$vita" sam2 pretrain --config "$work/micro.yaml" --steps "$steps" --warmup 1 --batch-size 2 --masks-per-image 3 \
+    --corrections 1 --mask-only 1 --eval-scenes "$evals" --log-every 1 --threads 1 --seed 4 "$@"
 }
 
 pretrain --out "$work/run" > "$work/run.log"
@@ -79,8 +84,12 @@ grep -Eq "initialised from .*: [0-9]+ SAM2 tensors used" "$work/init.log"
 pretrain --out "$work/again" > /dev/null
 cmp "$work/run/sam2.pt" "$work/again/sam2.pt"
 
-# Ctrl-C: a checkpoint at the step boundary, exit status 130, and --resume ends with the same weights.
-pretrain --out "$work/interrupted" > "$work/interrupted.log" &
+# Ctrl-C: a checkpoint at the step boundary, exit status 130, and --resume ends with the same weights
+# (runs of 60 steps, long enough to be interrupted).
+steps=60
+evals=0
+pretrain --out "$work/straight" > /dev/null
+(exec_pretrain=1; pretrain --out "$work/interrupted") > "$work/interrupted.log" &
 pid=$!
 for _ in $(seq 2400); do
   grep -q '"step":2' "$work/interrupted/metrics.jsonl" 2>/dev/null && break
@@ -94,7 +103,10 @@ set -e
 if [ "$rc" -ne 130 ]; then echo "SIGINT: exit status $rc, expected 130" >&2; cat "$work/interrupted.log" >&2; exit 1; fi
 grep -q "interrupted at step" "$work/interrupted.log"
 "$vita" sam2 pretrain --out "$work/interrupted" --resume --threads 1 > /dev/null
-cmp "$work/run/sam2.pt" "$work/interrupted/sam2.pt"
+grep -q "interrupted at step [1-9]" "$work/interrupted.log"
+cmp "$work/straight/sam2.pt" "$work/interrupted/sam2.pt"
+steps=6
+evals=1
 
 # A finished run is not overwritten.
 set +e
