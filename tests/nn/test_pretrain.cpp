@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
@@ -25,6 +24,7 @@
 #include <vita/nn/sam2/config.hpp>
 
 #include "micro_vita.hpp"
+#include "sam2_key_list.hpp"
 
 namespace {
 
@@ -287,17 +287,7 @@ TEST_CASE("prompted evaluation: the oracle is at least the predicted-IoU choice;
 
 TEST_CASE("video-only tensors complete the official SAM2.1 B+ state dict key for key", "[nn][pretrain][sam2]")
 {
-    std::ifstream in(std::string(VITA_TEST_DATA_DIR) + "/sam2/bplus_video_keys.txt");
-    REQUIRE(in.good());
-    std::map<std::string, std::vector<std::int64_t>> expected;
-    std::string key;
-    std::size_t rank = 0;
-    while (in >> key >> rank) {
-        std::vector<std::int64_t> shape(rank);
-        for (auto& s : shape)
-            in >> s;
-        expected[key] = shape;
-    }
+    const auto expected = vita::test::read_sam2_key_list("bplus_video_keys.txt");
     REQUIRE(expected.size() == 160);
     torch::manual_seed(0);
     const auto video = vita::nn::checkpoint::sam2_video_tensors({});

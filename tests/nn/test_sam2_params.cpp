@@ -2,7 +2,6 @@
 #include <catch2/catch.hpp>
 
 #include <cstdint>
-#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
@@ -11,6 +10,8 @@
 
 #include <vita/nn/sam2/config.hpp>
 #include <vita/nn/sam2/sam2_image_model.hpp>
+
+#include "sam2_key_list.hpp"
 
 namespace {
 
@@ -53,17 +54,7 @@ TEST_CASE("SAM2 image model registers exactly the official image-path state-dict
 {
     // Every key of the reference b+ state dict tagged IMG, IMG*, DEC or PE (all but the video-only
     // ones), with its shape; the list is kept in tests/data/sam2/bplus_image_keys.txt.
-    std::ifstream in(std::string(VITA_TEST_DATA_DIR) + "/sam2/bplus_image_keys.txt");
-    REQUIRE(in.good());
-    std::map<std::string, std::vector<std::int64_t>> expected;
-    std::string key;
-    std::size_t rank = 0;
-    while (in >> key >> rank) {
-        std::vector<std::int64_t> shape(rank);
-        for (auto& s : shape)
-            in >> s;
-        expected[key] = shape;
-    }
+    const auto expected = vita::test::read_sam2_key_list("bplus_image_keys.txt");
     REQUIRE(expected.size() == 455);
 
     const vita::nn::sam2::Sam2ImageModel model(vita::nn::sam2::base_plus());
