@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include <vita/core/noise.hpp>
 #include <vita/synth/dataset.hpp>
 #include <vita/synth/render.hpp>
 
@@ -31,7 +32,7 @@ void BM_baseline_pixel_pass(benchmark::State& state)
         for (int v = 0; v < 256; ++v)
             for (int u = 0; u < 256; ++u) {
                 const vec3 d = normalize(s.camera.ray(u, v));
-                out[static_cast<std::size_t>(v) * 256 + u] = static_cast<float>(value_noise(7, d.x * 40.0, d.y * 40.0) + d.z);
+                out[static_cast<std::size_t>(v) * 256 + u] = static_cast<float>(vita::value_noise(7, d.x * 40.0, d.y * 40.0) + d.z);
             }
         benchmark::DoNotOptimize(out.data());
         benchmark::ClobberMemory();

@@ -14,6 +14,7 @@
 #include <vita/version.hpp>
 
 #include <vita/backend/backend.hpp>
+#include <vita/backend/check.hpp>
 #include <vita/backend/contract.hpp>
 #include <vita/backend/scalar.hpp>
 

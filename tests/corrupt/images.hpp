@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <vita/synth/noise.hpp>
+#include <vita/core/noise.hpp>
 
 namespace vita::test {
 
@@ -34,7 +34,7 @@ inline ::cv::Mat natural(int rows, int cols, int channels)
     for (int r = 0; r < rows; ++r)
         for (int c = 0; c < cols; ++c)
             for (int k = 0; k < channels; ++k) {
-                const double n = synth::fbm_value(17 + k, c / 24.0, r / 24.0, {5, 2.0, 0.6});
+                const double n = vita::fbm_value(17 + k, c / 24.0, r / 24.0, {5, 2.0, 0.6});
                 m.ptr<std::uint8_t>(r)[c * channels + k] = ::cv::saturate_cast<std::uint8_t>(127.5 + 87.5 * n);
             }
     return m;

@@ -6,7 +6,9 @@
 #include <set>
 #include <string>
 
+#include <vita/core/random.hpp>
 #include <vita/corrupt/corruption.hpp>
+#include <vita/corrupt/detail/random.hpp>
 
 using namespace vita::corrupt;
 
@@ -92,7 +94,16 @@ TEST_CASE("Each file, corruption and severity gets its own seed from the user se
     CHECK(base != corruption_seed(0, "seq/000002.png", corruption::fog, 3));
     CHECK(base != corruption_seed(0, "seq/000001.png", corruption::snow, 3));
     CHECK(base != corruption_seed(0, "seq/000001.png", corruption::fog, 4));
-    CHECK(base == vita::synth::hash(0, vita::corrupt::detail::fnv1a("seq/000001.png"), 9, 3));  // the documented formula
+    CHECK(base == vita::hash(0, vita::corrupt::detail::fnv1a("seq/000001.png"), 9, 3));  // the documented formula
+}
+
+TEST_CASE("A corruption's random streams give the pinned values (a change here changes every corrupted byte)", "[corrupt][parameters]")
+{
+    using namespace vita::corrupt::detail;
+    const auto key = stream_key(1, 2);
+    CHECK(key == 0x12357961b81f4425ull);
+    CHECK(bits_at(key, 3) == 0x21695cf16805ec36ull);
+    CHECK(uniform_at(key, 4) == 0x1.47ff4bb5c2f2cp-3);
 }
 
 #endif  // VITA_WITH_OPENCV

@@ -101,6 +101,12 @@ TEST_CASE("epoch_order is a deterministic permutation that changes between epoch
     CHECK(sample_seed(1, 2, 3) != sample_seed(1, 2, 4));
 }
 
+TEST_CASE("epoch_order and sample_seed give the pinned values (a change here changes every run's batches)", "[dataset][order]")
+{
+    CHECK(epoch_order(10, 7, 0, true) == std::vector<std::size_t>{0, 7, 3, 9, 4, 1, 5, 8, 6, 2});
+    CHECK(sample_seed(1, 2, 3) == 0x9f3515333c63077dull);
+}
+
 TEST_CASE("The loader gives the same batches with 0, 1 and 3 workers", "[dataset][loader]")
 {
     memory_dataset d(23);

@@ -41,3 +41,7 @@ if(VITA_HAS_TORCH AND VITA_HAS_OPENCV AND _torch_opencv_sources)
   target_precompile_headers(vita_torch_opencv_header_check PRIVATE <torch/torch.h>)
   vita_project_target(vita_torch_opencv_header_check)
 endif()
+
+# No header includes a module above or beside its own layer (the table of docs/index.md).
+add_test(NAME "layers: include/vita"
+         COMMAND ${CMAKE_COMMAND} -DVITA_SOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <vita/core/error.hpp>
+#include <vita/core/random.hpp>
 #include <vita/synth/labels.hpp>
 
 using namespace vita::synth;
@@ -26,7 +27,7 @@ TEST_CASE("The distance transform is exact on a random mask", "[synth][labels]")
 {
     const int W = 23, H = 17;
     std::vector<std::uint8_t> mask(W * H);
-    random_stream r{5};
+    vita::random_stream r{5};
     for (auto& m : mask)
         m = r.bernoulli(0.1);
     const auto d = squared_distance_to(mask, W, H, 1);
@@ -82,7 +83,7 @@ TEST_CASE("Annotators differ only near boundaries and on borderline surfaces", "
         std::vector<std::vector<std::uint8_t>> labels;
         double reach_max = 0.0;
         for (std::size_t a = 0; a < panel.size(); ++a) {
-            labels.push_back(annotate(f, panel[a], hash(seed, a)));
+            labels.push_back(annotate(f, panel[a], vita::hash(seed, a)));
             reach_max = std::max(reach_max, reach(panel[a], f.width));
         }
         const double r2 = (reach_max + 1.0) * (reach_max + 1.0);

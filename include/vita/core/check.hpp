@@ -4,6 +4,10 @@
 /// was expected. They are ordinary functions (not macros) so that braced lists of dimension names
 /// can be passed: `check_rank(shape, "logits", {"B", "K", "H", "W"})`. Every "argument '…' has
 /// shape … but expected …" message of the library is worded here, once.
+///
+/// These checks read shapes (`shape_t`) and plain values only, so the core needs no backend; the
+/// checks of a tensor's values (`check_finite`, `check_binary_mask`) are in
+/// `<vita/backend/check.hpp>`, beside the backend dispatch they use.
 
 #include <cmath>
 #include <cstdint>
@@ -11,7 +15,6 @@
 #include <string>
 #include <vector>
 
-#include <vita/backend/backend.hpp>
 #include <vita/core/error.hpp>
 #include <vita/core/shape.hpp>
 
@@ -141,22 +144,6 @@ inline void check_greater(double value, double lo, const char* name)
     if (!(std::isfinite(value) && value > lo))
         throw argument_error("argument '" + std::string(name) + "' is " + std::to_string(value) +
                              " but must be finite and > " + std::to_string(lo));
-}
-
-/// Throws `argument_error` "argument 'name' contains NaN or Inf; expected <expected>" unless every
-/// value of the backend value `x` is finite.
-template <class X>
-void check_finite(const X& x, const char* name, const std::string& expected = "finite values")
-{
-    check_arg(backend_for_t<X>::all_finite(x), name, "contains NaN or Inf; expected " + expected);
-}
-
-/// Throws `argument_error` unless the backend value `mask` holds only 0 and 1.
-template <class X>
-void check_binary_mask(const X& mask, const char* name)
-{
-    using B = backend_for_t<X>;
-    check_arg(B::item(B::min(B::add(B::equal(mask, 0.0), B::equal(mask, 1.0)))) > 0, name, "must hold only 0 and 1");
 }
 
 }  // namespace vita

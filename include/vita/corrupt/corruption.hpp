@@ -29,12 +29,12 @@
 
 #include <vita/core/check.hpp>
 #include <vita/core/error.hpp>
+#include <vita/core/random.hpp>
 #include <vita/corrupt/blur.hpp>
 #include <vita/corrupt/detail/image.hpp>
 #include <vita/corrupt/digital.hpp>
 #include <vita/corrupt/noise.hpp>
 #include <vita/corrupt/weather.hpp>
-#include <vita/synth/noise.hpp>
 
 namespace vita::corrupt {
 
@@ -180,12 +180,12 @@ inline bool is_random(corruption c)
 }
 
 /// The seed of one corrupted file: \f$ \mathrm{hash}(s, \mathrm{FNV1a}(p), c, k) \f$ with
-/// `synth::hash` (SplitMix64 finalisers), s the user's seed, p the image's path relative to the
+/// `vita::hash` (SplitMix64 finalisers), s the user's seed, p the image's path relative to the
 /// input folder with '/' separators, c the corruption's index in `all_corruptions` and k the severity.
 /// One user seed thus gives every (image, corruption, severity) its own independent stream.
 inline std::uint64_t corruption_seed(std::uint64_t seed, std::string_view relative_path, corruption c, int severity)
 {
-    return synth::hash(seed, detail::fnv1a(relative_path), static_cast<std::uint64_t>(c),
+    return vita::hash(seed, detail::fnv1a(relative_path), static_cast<std::uint64_t>(c),
                        static_cast<std::uint64_t>(severity));
 }
 

@@ -18,8 +18,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <vita/core/check.hpp>
+#include <vita/core/noise.hpp>
 #include <vita/corrupt/detail/random.hpp>
-#include <vita/synth/noise.hpp>
 
 namespace vita::corrupt {
 
@@ -43,8 +43,8 @@ inline ::cv::Mat frost_texture(::cv::Size size, int channels, std::uint64_t seed
     for (int r = 0; r < coarse.height; ++r)
         for (int c = 0; c < coarse.width; ++c) {
             const double u = c * cells, v = r * cells;
-            const double haze = synth::fbm_value(haze_key, 6.0 * u, 6.0 * v, {5, 2.0, 0.5});
-            const double ridge = 1.0 - std::abs(synth::fbm(crystal_key, 12.0 * u, 12.0 * v, {4, 2.0, 0.5}));
+            const double haze = vita::fbm_value(haze_key, 6.0 * u, 6.0 * v, {5, 2.0, 0.5});
+            const double ridge = 1.0 - std::abs(vita::fbm(crystal_key, 12.0 * u, 12.0 * v, {4, 2.0, 0.5}));
             t.at<float>(r, c) = static_cast<float>(std::clamp(0.45 + 0.2 * haze + 0.5 * std::pow(ridge, 6.0), 0.0, 1.0));
         }
     ::cv::Mat fine;

@@ -33,6 +33,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <vita/core/error.hpp>
+#include <vita/cv/depth_name.hpp>
 
 namespace vita::cv {
 
@@ -61,20 +62,6 @@ constexpr int cv_depth()
         return CV_16U;
     else
         static_assert(sizeof(T) == 0, "vita: images are read and written as uint8 or uint16");
-}
-
-inline const char* depth_name(int depth)
-{
-    switch (depth) {
-    case CV_8U: return "8-bit unsigned";
-    case CV_8S: return "8-bit signed";
-    case CV_16U: return "16-bit unsigned";
-    case CV_16S: return "16-bit signed";
-    case CV_32S: return "32-bit integer";
-    case CV_32F: return "32-bit float";
-    case CV_64F: return "64-bit float";
-    default: return "unknown";
-    }
 }
 
 /// Why the PNG at `path` cannot hold the image its header declares, or "" (also for a file that is
@@ -171,8 +158,8 @@ raster<T> read_image(const std::string& path)
 {
     const ::cv::Mat m = detail::imread_bounded(path, ::cv::IMREAD_UNCHANGED, "image");
     if (m.depth() != detail::cv_depth<T>())
-        throw io_error("image '" + path + "' holds " + detail::depth_name(m.depth()) + " values; expected " +
-                       detail::depth_name(detail::cv_depth<T>()));
+        throw io_error("image '" + path + "' holds " + depth_name(m.depth()) + " values; expected " +
+                       depth_name(detail::cv_depth<T>()));
     raster<T> out{{m.rows, m.cols, m.channels()}, {}};
     out.values.resize(static_cast<std::size_t>(m.total() * m.channels()));
     const ::cv::Mat dst(m.rows, m.cols, m.type(), out.values.data());

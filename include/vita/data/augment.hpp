@@ -30,7 +30,7 @@
 /// c, a likewise, h ~ U[−hue, hue]; each result clamped to [0, 1]. Then, with probability
 /// `grayscale`, x = y = 0.299 R + 0.587 G + 0.114 B (ITU-R 601 luma) in every channel.
 ///
-/// Randomness: one `synth::random_stream(seed)`, drawn in a fixed order, so a seed gives the same
+/// Randomness: one `vita::random_stream(seed)`, drawn in a fixed order, so a seed gives the same
 /// bytes on any machine and thread.
 ///
 /// @code
@@ -49,8 +49,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <vita/core/error.hpp>
+#include <vita/core/random.hpp>
 #include <vita/data/sample.hpp>
-#include <vita/synth/noise.hpp>
 
 namespace vita::data {
 
@@ -250,7 +250,7 @@ inline sample augment(const sample& s, const augment_options& o, std::uint64_t s
 {
     check(o);
     detail::check_input(s);
-    synth::random_stream rng(seed);
+    vita::random_stream rng(seed);
     // every draw is made whatever the options, so changing one option leaves the others' draws alone
     const bool flip = rng.bernoulli(o.flip);
     const double theta = rng.uniform(-o.rotation_deg, o.rotation_deg);

@@ -16,12 +16,12 @@
 #include <utility>
 #include <vector>
 
-#include <vita/synth/noise.hpp>
+#include <vita/core/random.hpp>
 
 namespace vita::data {
 
 /// The order of the n samples in epoch `epoch`: 0, 1, …, n−1 without `shuffle`; with it the
-/// Fisher–Yates shuffle driven by `synth::random_stream(hash(seed, epoch, 0xe90c))`, a different
+/// Fisher–Yates shuffle driven by `vita::random_stream(hash(seed, epoch, 0xe90c))`, a different
 /// permutation in every epoch.
 inline std::vector<std::size_t> epoch_order(std::size_t n, std::uint64_t seed, std::uint64_t epoch, bool shuffle)
 {
@@ -29,7 +29,7 @@ inline std::vector<std::size_t> epoch_order(std::size_t n, std::uint64_t seed, s
     std::iota(order.begin(), order.end(), std::size_t{0});
     if (!shuffle || n < 2)
         return order;
-    synth::random_stream rng(synth::hash(seed, epoch, 0xe90cull));
+    vita::random_stream rng(vita::hash(seed, epoch, 0xe90cull));
     for (std::size_t i = n - 1; i > 0; --i) {
         // uniform in [0, i]: multiply-shift of 64 random bits (bias < 2^-32 for i < 2^32)
         const auto j = static_cast<std::size_t>(rng.integer(0, static_cast<long>(i)));
@@ -43,7 +43,7 @@ inline std::vector<std::size_t> epoch_order(std::size_t n, std::uint64_t seed, s
 /// depend on how the epoch is ordered or sharded.
 inline std::uint64_t sample_seed(std::uint64_t seed, std::uint64_t epoch, std::size_t index)
 {
-    return synth::hash(seed, epoch, static_cast<std::uint64_t>(index), 0xa096ull);
+    return vita::hash(seed, epoch, static_cast<std::uint64_t>(index), 0xa096ull);
 }
 
 }  // namespace vita::data

@@ -15,6 +15,7 @@
 #include <utility>
 
 #include <vita/backend/backend.hpp>
+#include <vita/backend/check.hpp>
 #include <vita/core/check.hpp>
 #include <vita/core/error.hpp>
 

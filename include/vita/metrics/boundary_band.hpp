@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include <vita/backend/backend.hpp>
 #include <vita/core/check.hpp>
 #include <vita/metrics/detail/labelled_pixels.hpp>
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <vita/backend/backend.hpp>
+#include <vita/backend/check.hpp>
 #include <vita/backend/lazy.hpp>
 #include <vita/backend/scalar.hpp>
 #include <vita/core/check.hpp>

@@ -25,6 +25,7 @@
 #include <utility>
 
 #include <vita/backend/backend.hpp>
+#include <vita/backend/check.hpp>
 #include <vita/core/check.hpp>
 #include <vita/loss/value_and_grad.hpp>
 

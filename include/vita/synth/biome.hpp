@@ -15,10 +15,10 @@
 #include <string_view>
 
 #include <vita/core/check.hpp>
+#include <vita/core/random.hpp>
 #include <vita/synth/classes.hpp>
 #include <vita/synth/materials.hpp>
 #include <vita/synth/math.hpp>
-#include <vita/synth/noise.hpp>
 #include <vita/synth/objects.hpp>
 #include <vita/synth/terrain.hpp>
 

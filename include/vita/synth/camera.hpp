@@ -16,8 +16,8 @@
 #include <string>
 
 #include <vita/core/check.hpp>
+#include <vita/core/random.hpp>
 #include <vita/synth/math.hpp>
-#include <vita/synth/noise.hpp>
 #include <vita/synth/terrain.hpp>
 
 namespace vita::synth {

@@ -38,10 +38,10 @@
 #include <vector>
 
 #include <vita/core/check.hpp>
+#include <vita/core/random.hpp>
 #include <vita/io/npy.hpp>
 #include <vita/synth/biome.hpp>
 #include <vita/synth/labels.hpp>
-#include <vita/synth/noise.hpp>
 #include <vita/synth/render.hpp>
 #include <vita/synth/scene.hpp>
 #include <vita/synth/teacher.hpp>

@@ -17,9 +17,10 @@
 #include <cmath>
 #include <cstdint>
 
+#include <vita/core/noise.hpp>
+#include <vita/core/random.hpp>
 #include <vita/synth/classes.hpp>
 #include <vita/synth/math.hpp>
-#include <vita/synth/noise.hpp>
 
 namespace vita::synth {
 

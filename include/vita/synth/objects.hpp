@@ -20,9 +20,9 @@
 #include <vector>
 
 #include <vita/core/check.hpp>
+#include <vita/core/random.hpp>
 #include <vita/synth/classes.hpp>
 #include <vita/synth/math.hpp>
-#include <vita/synth/noise.hpp>
 #include <vita/synth/terrain.hpp>
 
 namespace vita::synth {

@@ -30,10 +30,11 @@
 #include <limits>
 #include <vector>
 
+#include <vita/core/noise.hpp>
+#include <vita/core/random.hpp>
 #include <vita/synth/classes.hpp>
 #include <vita/synth/materials.hpp>
 #include <vita/synth/math.hpp>
-#include <vita/synth/noise.hpp>
 #include <vita/synth/objects.hpp>
 #include <vita/synth/scene.hpp>
 #include <vita/synth/terrain.hpp>
@@ -94,8 +95,8 @@ inline double march_terrain(const terrain& land, vec3 o, vec3 d, double t0, doub
     while (t < t1) {
         const vec3 p = o + d * t;
         const double ux = (p.x - bx0) * inv_bs, uy = (p.y - by0) * inv_bs;
-        const int si = static_cast<int>(floor_fast(ux * (1.0 / terrain::super_blocks)));
-        const int sj = static_cast<int>(floor_fast(uy * (1.0 / terrain::super_blocks)));
+        const int si = static_cast<int>(vita::detail::floor_fast(ux * (1.0 / terrain::super_blocks)));
+        const int sj = static_cast<int>(vita::detail::floor_fast(uy * (1.0 / terrain::super_blocks)));
         const double super_top = land.super_block_max(si, sj);
         if (super_top == -HUGE_VAL)
             return HUGE_VAL;  // left the terrain
@@ -105,7 +106,7 @@ inline double march_terrain(const terrain& land, vec3 o, vec3 d, double t0, doub
             t = t_super + 1e-7;
             continue;
         }
-        const int bi = static_cast<int>(floor_fast(ux)), bj = static_cast<int>(floor_fast(uy));
+        const int bi = static_cast<int>(vita::detail::floor_fast(ux)), bj = static_cast<int>(vita::detail::floor_fast(uy));
         const double top = land.block_max(bi, bj);
         if (top == -HUGE_VAL)
             return HUGE_VAL;

@@ -14,9 +14,9 @@
 #include <optional>
 #include <vector>
 
+#include <vita/core/random.hpp>
 #include <vita/synth/biome.hpp>
 #include <vita/synth/camera.hpp>
-#include <vita/synth/noise.hpp>
 #include <vita/synth/objects.hpp>
 #include <vita/synth/terrain.hpp>
 

@@ -24,7 +24,8 @@
 #include <vector>
 
 #include <vita/core/check.hpp>
-#include <vita/synth/noise.hpp>
+#include <vita/core/noise.hpp>
+#include <vita/core/random.hpp>
 #include <vita/synth/render.hpp>
 
 namespace vita::synth {

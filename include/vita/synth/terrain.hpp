@@ -29,9 +29,10 @@
 #include <vector>
 
 #include <vita/core/check.hpp>
+#include <vita/core/noise.hpp>
+#include <vita/core/random.hpp>
 #include <vita/synth/classes.hpp>
 #include <vita/synth/math.hpp>
-#include <vita/synth/noise.hpp>
 
 namespace vita::synth {
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include <vita/backend/backend.hpp>
+#include <vita/backend/check.hpp>
 #include <vita/backend/lazy.hpp>
 #include <vita/core/check.hpp>
 #include <vita/core/error.hpp>

@@ -11,7 +11,7 @@
 
 #include <vita/config.hpp>
 #include <vita/core/error.hpp>
-#include <vita/cv/image_io.hpp>  // cv::detail::depth_name
+#include <vita/cv/depth_name.hpp>
 
 namespace vita::corrupt::detail {
 
@@ -25,7 +25,7 @@ inline void check_image(const ::cv::Mat& image, const char* name = "image")
     if (image.dims != 2)
         throw argument_error(arg + "has " + std::to_string(image.dims) + " dimensions; expected a 2-D image");
     if (image.depth() != CV_8U)
-        throw argument_error(arg + "holds " + cv::detail::depth_name(image.depth()) +
+        throw argument_error(arg + "holds " + cv::depth_name(image.depth()) +
                              " values; expected 8-bit unsigned (CV_8U)");
     if (image.channels() != 1 && image.channels() != 3)
         throw argument_error(arg + "has " + std::to_string(image.channels()) + " channels; expected 1 or 3");

@@ -3,8 +3,8 @@
 /// Counter-based random numbers for the corruptions: element n of a stream is a pure function of
 /// (key, n), so every pixel's draw is independent of the order of computation and of threads.
 ///
-/// A stream's key is `synth::hash(seed, stream_id)`; element n is the n-th SplitMix64 output
-/// `synth::mix64(key + n·γ)`, γ = 0x9e3779b97f4a7c15 (Steele, Lea & Flood, OOPSLA 2014).
+/// A stream's key is `vita::hash(seed, stream_id)`; element n is the n-th SplitMix64 output
+/// `vita::mix64(key + n·γ)`, γ = 0x9e3779b97f4a7c15 (Steele, Lea & Flood, OOPSLA 2014).
 
 #include <algorithm>
 #include <cmath>
@@ -14,18 +14,18 @@
 #include <vita/config.hpp>
 #include <vita/core/bits.hpp>
 #include <vita/core/isa.hpp>
-#include <vita/synth/noise.hpp>
+#include <vita/core/random.hpp>
 
 namespace vita::corrupt::detail {
 
 /// The key of stream `id` of a corruption seeded with `seed`.
-constexpr std::uint64_t stream_key(std::uint64_t seed, std::uint64_t id) { return synth::hash(seed, id); }
+constexpr std::uint64_t stream_key(std::uint64_t seed, std::uint64_t id) { return vita::hash(seed, id); }
 
 /// Element n of the stream `key`.
-constexpr std::uint64_t bits_at(std::uint64_t key, std::uint64_t n) { return synth::mix64(key + n * 0x9e3779b97f4a7c15ull); }
+constexpr std::uint64_t bits_at(std::uint64_t key, std::uint64_t n) { return vita::mix64(key + n * 0x9e3779b97f4a7c15ull); }
 
 /// Uniform in [0, 1) (53 bits) at element n.
-constexpr double uniform_at(std::uint64_t key, std::uint64_t n) { return synth::to_unit(bits_at(key, n)); }
+constexpr double uniform_at(std::uint64_t key, std::uint64_t n) { return vita::to_unit(bits_at(key, n)); }
 
 /// Uniform integer in [lo, hi) from 32 random bits (multiply-shift; bias below 2^-32 · (hi - lo)).
 constexpr long integer_from(std::uint32_t bits, long lo, long hi)
@@ -72,7 +72,7 @@ struct ziggurat_tables
 
 /// Standard normal deviate n of the stream `key` by the ziggurat (see `ziggurat_tables`): the layer
 /// from the low 7 bits and a signed 32-bit value from the high half of element n; outside the
-/// layer's rectangle (2.75 % of draws: the top layer's always) the wedge or tail test draws from `synth::hash(key, n, j)`,
+/// layer's rectangle (2.75 % of draws: the top layer's always) the wedge or tail test draws from `vita::hash(key, n, j)`,
 /// j = 1, 2, …, and the tail uses Marsaglia's exponential method beyond r.
 ///
 /// Not inlined: `scaled_normals` calls it from every instruction-set copy of its kernel for the
@@ -88,7 +88,7 @@ VITA_NOINLINE inline double normal_at(const ziggurat_tables& z, std::uint64_t ke
         const double x = static_cast<double>(value) * z.w[layer];
         if (std::abs(static_cast<double>(value)) < z.k[layer])
             return x;
-        auto uniform = [&] { return (static_cast<double>(synth::hash(key, n, j++) >> 11) + 1.0) * 0x1.0p-53; };  // (0, 1]
+        auto uniform = [&] { return (static_cast<double>(vita::hash(key, n, j++) >> 11) + 1.0) * 0x1.0p-53; };  // (0, 1]
         if (layer == 0) {  // the tail beyond r
             double tx = 0.0, ty = 0.0;
             do {
@@ -99,7 +99,7 @@ VITA_NOINLINE inline double normal_at(const ziggurat_tables& z, std::uint64_t ke
         }
         if (z.f[layer] + uniform() * (z.f[layer - 1] - z.f[layer]) < std::exp(-0.5 * x * x))
             return x;
-        h = synth::hash(key, n, j);
+        h = vita::hash(key, n, j);
     }
 }
 
