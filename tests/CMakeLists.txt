@@ -55,7 +55,8 @@ file(GLOB VITA_CORE_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/synth/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/dataset/test_*.cpp  # vita/data/ (OpenCV): each file is guarded by VITA_WITH_OPENCV
   ${CMAKE_CURRENT_SOURCE_DIR}/train/test_*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/corrupt/test_*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/corrupt/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/cv/test_*.cpp)
 
 # main.cpp defines CATCH_CONFIG_RUNNER before including Catch2, so it can use neither a precompiled
 # header that already holds catch.hpp nor a unity batch that includes another test first.

@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -21,6 +20,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <vita/core/check.hpp>
+#include <vita/cv/axis_ticks.hpp>
 #include <vita/cv/image_io.hpp>
 
 namespace vita::cv {
@@ -34,7 +34,9 @@ struct chart_series
 };
 
 /// A line chart. Axis ranges: the data's (with 4% margins) unless fixed by `x_range`/`y_range`
-/// (min < max); `log_y` plots log10(y) of the positive values.
+/// (min < max); `log_y` plots log10(y) of the positive values. Ticks at nice values
+/// (`<vita/cv/axis_ticks.hpp>`): 1, 2, 5 × 10^k, integers only on an `integer_x` axis, decades
+/// with minor ticks on a log axis.
 struct line_chart
 {
     std::string title;
@@ -44,6 +46,7 @@ struct line_chart
     int width = 800;
     int height = 500;
     bool log_y = false;
+    bool integer_x = false;       ///< x takes integer values (steps, epochs): no tick between integers
     std::vector<double> x_range;  ///< {min, max} or empty
     std::vector<double> y_range;  ///< {min, max} or empty
 
@@ -91,15 +94,18 @@ struct line_chart
         const auto py = [&](double y) { return top + ph - static_cast<int>(std::lround((y - y0) / (y1 - y0) * ph)); };
         const auto font = ::cv::FONT_HERSHEY_SIMPLEX;
         const ::cv::Scalar ink(40, 40, 40), grid(225, 225, 225);
-        for (int k = 0; k <= 5; ++k) {
-            const double xv = x0 + (x1 - x0) * k / 5.0, yv = y0 + (y1 - y0) * k / 5.0;
-            ::cv::line(img, {px(xv), top}, {px(xv), top + ph}, grid, 1);
-            ::cv::line(img, {left, py(yv)}, {left + pw, py(yv)}, grid, 1);
-            char buf[32];
-            std::snprintf(buf, sizeof buf, "%.3g", xv);
-            ::cv::putText(img, buf, {px(xv) - 15, top + ph + 18}, font, 0.4, ink, 1, ::cv::LINE_AA);
-            std::snprintf(buf, sizeof buf, "%.3g", log_y ? std::pow(10.0, yv) : yv);
-            ::cv::putText(img, buf, {5, py(yv) + 4}, font, 0.4, ink, 1, ::cv::LINE_AA);
+        for (const auto& t : linear_ticks(x0, x1, 8, integer_x)) {
+            ::cv::line(img, {px(t.position), top}, {px(t.position), top + ph}, grid, 1);
+            ::cv::putText(img, t.label, {px(t.position) - 4 * static_cast<int>(t.label.size()), top + ph + 18}, font, 0.4,
+                          ink, 1, ::cv::LINE_AA);
+        }
+        for (const auto& t : log_y ? log_ticks(y0, y1) : linear_ticks(y0, y1)) {
+            if (!t.major) {
+                ::cv::line(img, {left, py(t.position)}, {left + 5, py(t.position)}, ink, 1);
+                continue;
+            }
+            ::cv::line(img, {left, py(t.position)}, {left + pw, py(t.position)}, grid, 1);
+            ::cv::putText(img, t.label, {5, py(t.position) + 4}, font, 0.4, ink, 1, ::cv::LINE_AA);
         }
         ::cv::rectangle(img, {left, top}, {left + pw, top + ph}, ink, 1);
         ::cv::putText(img, title, {left, 25}, font, 0.6, ink, 1, ::cv::LINE_AA);
