@@ -27,6 +27,7 @@
 
 #include "commands.hpp"
 #include "corrupt_layout.hpp"
+#include "numeric_option.hpp"
 #include "parallel.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
@@ -264,7 +265,8 @@ void add_corrupt(CLI::App& parent)
     cmd->add_option("--severities", a.severities, "Severities: a list of numbers and ranges in 1..5, e.g. 1-5 or 1,3")->capture_default_str();
     cmd->add_option("--seed", a.seed, "User seed; each output's seed is derived from it, the relative path, corruption and severity")
         ->capture_default_str();
-    cmd->add_option("--threads", a.threads, "Worker threads (0 = all cores)")->capture_default_str();
+    cmd->add_option("--threads", a.threads, "Worker threads (0 = all cores)")->capture_default_str()
+        ->check(vita::app::at_least(0));
     cmd->add_option("--contact-sheet", a.contact_sheet,
                     "Also write this PNG: the first image (by relative path) under every corruption (rows) at severities 0-5 (columns)");
     cmd->callback([args] {

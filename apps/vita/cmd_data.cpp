@@ -24,6 +24,7 @@
 
 #include "commands.hpp"
 #include "dataset_spec.hpp"
+#include "numeric_option.hpp"
 #include "parallel.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
@@ -194,12 +195,13 @@ void add_data(CLI::App& parent)
     check->add_option("--depth-kind", a.depth_kind, "folder: what root/depth holds, 'depth' or 'inverse_depth'")
         ->check(CLI::IsMember({"depth", "inverse_depth"}));
     check->add_option("--depth-scale", a.depth_scale, "16-bit PNG depth: stored value x scale (orfd default: 1/256)")
-        ->check(CLI::PositiveNumber);
+        ->check(vita::app::greater_than(0));
     check->add_option("--name", a.name, "folder: the domain name (default: the folder's name)");
     check->add_option("--synth-label", a.synth_label, "synth: 'train' (traversable/) or 'eval' (eval/)")->capture_default_str()
         ->check(CLI::IsMember({"train", "eval"}));
     check->add_flag("--need-depth", a.need_depth, "Fail unless every sample has a readable teacher depth map");
-    check->add_option("--threads", a.threads, "Worker threads for the class counts (0 = all cores)")->capture_default_str();
+    check->add_option("--threads", a.threads, "Worker threads for the class counts (0 = all cores)")->capture_default_str()
+        ->check(vita::app::at_least(0));
     check->callback([args] { run_check(*args); });
 }
 

@@ -27,6 +27,7 @@
 #include <vita/version.hpp>
 
 #include "commands.hpp"
+#include "numeric_option.hpp"
 #include "parallel.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
@@ -333,7 +334,7 @@ void add_pseudo_labels(CLI::App& parent)
                     "and flat ground is fitted in depth space, where it is not a plane: false elevation risk")
         ->required()->check(CLI::IsMember({"depth", "inverse_depth"}));
     cmd->add_option("--depth-scale", a.depth_scale, "16-bit PNG depth: stored value x scale (0.001 for mm to m)")->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(vita::app::greater_than(0));
     cmd->add_option("--class-map", a.class_map, "JSON {\"traversable\": [ids]}: masks hold class ids (default: binary)")
         ->check(CLI::ExistingFile);
     cmd->add_option("--coordinates", a.coordinates,
@@ -346,7 +347,8 @@ void add_pseudo_labels(CLI::App& parent)
     cmd->add_option("--plane-fit", a.plane_fit,
                     "'lsq' (least squares = the paper's SVD) or 'irls' (Tukey IRLS, robust to mislabelled pixels)")->capture_default_str()
         ->check(CLI::IsMember({"lsq", "irls"}));
-    cmd->add_option("--irls-iterations", a.irls_iterations, "IRLS iterations")->capture_default_str()->check(CLI::Range(1, 1000));
+    cmd->add_option("--irls-iterations", a.irls_iterations, "IRLS iterations")->capture_default_str()
+        ->check(vita::app::in_interval({1}, {1000}));
     cmd->add_option("--scale", a.scale,
                     "'median' (divide inverse depth by its median: scale-free h and beta) or 'none' (metric depth with "
                     "--intrinsics: h in the depth's unit)")->capture_default_str()
@@ -359,7 +361,7 @@ void add_pseudo_labels(CLI::App& parent)
                     "'keep' (the paper's central differences) or 'invalid'")->capture_default_str()
         ->check(CLI::IsMember({"one-sided", "keep", "invalid"}));
     cmd->add_option("--edge-ratio", a.edge_ratio, "One-sided differences longer than this factor mark a depth jump")->capture_default_str()
-        ->check(CLI::Range(1.0 + 1e-9, 1e9));
+        ->check(vita::app::greater_than(1));
     cmd->add_option("--depth-quantum", a.depth_quantum,
                     "Grid step of the depth maps in their unit after --depth-scale (0.001 for metres on a millimetre grid), "
                     "0 for none, or 'auto': the smallest non-zero step between neighbours of each map")->capture_default_str()
@@ -376,9 +378,9 @@ void add_pseudo_labels(CLI::App& parent)
             "auto|Q>=0"));
     cmd->add_option("--jump-quanta", a.jump_quanta,
                     "A depth jump must also bend the inverse depth by more than this many depth quanta (0: --edge-ratio alone)")
-        ->capture_default_str()->check(CLI::Range(0.0, 1e9));
+        ->capture_default_str()->check(vita::app::at_least(0));
     cmd->add_option("--beta", a.beta, "Elevation sensitivity beta of g = 1 - exp(-beta h) (paper: 3)")->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(vita::app::greater_than(0));
     cmd->add_option("--fallback-prior", a.fallback,
                     "height,width fractions of a bottom-centre region to fit the ground to when the mask gives no plane "
                     "(default: such an image fails)")
@@ -389,7 +391,7 @@ void add_pseudo_labels(CLI::App& parent)
     cmd->add_flag("--overwrite", a.overwrite, "Relabel images whose outputs exist (default: skip them)");
     cmd->add_option("--shard", a.shard, "Label only shard i of n: images k with k mod n == i, by sorted name")->capture_default_str();
     cmd->add_option("--threads", a.threads, "Worker threads (0 = all cores)")->capture_default_str()
-        ->check(CLI::NonNegativeNumber);
+        ->check(vita::app::at_least(0));
     cmd->add_option("--on-error", a.on_error,
                     "An image that fails: 'stop' (start no more images, exit 1 naming it) or 'skip' when the cause "
                     "lies in its content (empty traversable mask, degenerate ground plane, no valid depth; counted "

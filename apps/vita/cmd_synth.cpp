@@ -19,6 +19,7 @@
 #include <vita/version.hpp>
 
 #include "commands.hpp"
+#include "numeric_option.hpp"
 #include "parallel.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
@@ -303,8 +304,8 @@ void add_synth(CLI::App& parent)
     cmd->option_defaults()->always_capture_default();
     auto& d = args->dataset;
     cmd->add_option("--out", args->out, "Output folder (created)")->required();
-    cmd->add_option("--scenes", d.scenes, "Total number of scenes over all splits");
-    cmd->add_option("--size", d.size, "Square image size in pixels");
+    cmd->add_option("--scenes", d.scenes, "Total number of scenes over all splits")->check(vita::app::greater_than(0));
+    cmd->add_option("--size", d.size, "Square image size in pixels")->check(vita::app::greater_than(0));
     cmd->add_option("--seed", d.seed, "Dataset seed: scene k uses hash(seed, k); same seed, same bytes");
     cmd->add_option("--biome", args->biomes, "In-domain biomes for train/val/test (forest, dry_grassland, snow, park)")
         ->delimiter(',');
@@ -313,21 +314,33 @@ void add_synth(CLI::App& parent)
     auto* fractions = cmd->add_option("--split-fractions", args->fractions,
                                       "Shares of train,val,test[,cross-domain]; each >= 0, summing to 1 "
                                       "(without cross-domain biomes the default is 0.8,0.1,0.1)")
-                          ->delimiter(',');
-    cmd->add_option("--hfov", d.scene.hfov_deg, "Horizontal field of view of the camera (degrees)");
-    cmd->add_option("--fog-probability", d.scene.appearance.fog_probability, "Chance of fog per scene");
+                          ->delimiter(',')
+                          ->check(vita::app::at_least(0));
+    cmd->add_option("--hfov", d.scene.hfov_deg, "Horizontal field of view of the camera (degrees)")
+        ->check(vita::app::in_interval({0, false}, {180, false}));
+    cmd->add_option("--fog-probability", d.scene.appearance.fog_probability, "Chance of fog per scene")
+        ->check(vita::app::in_interval({0}, {1}));
     cmd->add_option("--low-light-probability", d.scene.appearance.low_light_probability,
-                    "Chance of dusk light with sensor noise per scene");
-    cmd->add_option("--object-density", d.scene.objects.density, "Multiplier of the biome's number of trees, bushes and rocks");
-    cmd->add_option("--teacher-distortion", d.teacher.distortion, "Smooth relative distortion of the simulated depth teacher");
-    cmd->add_option("--teacher-noise", d.teacher.noise, "Per-pixel noise of the teacher before its blur, relative to its range");
-    cmd->add_option("--teacher-blur", d.teacher.blur_sigma, "Blur of the teacher (pixels)");
-    cmd->add_option("--teacher-missing", d.teacher.missing_fraction, "Fraction of teacher pixels left missing (NaN)");
-    cmd->add_option("--max-slope", d.evaluation.max_slope_deg, "Evaluation label: steepest traversable slope (degrees)");
+                    "Chance of dusk light with sensor noise per scene")
+        ->check(vita::app::in_interval({0}, {1}));
+    cmd->add_option("--object-density", d.scene.objects.density, "Multiplier of the biome's number of trees, bushes and rocks")
+        ->check(vita::app::at_least(0));
+    cmd->add_option("--teacher-distortion", d.teacher.distortion, "Smooth relative distortion of the simulated depth teacher")
+        ->check(vita::app::in_interval({0}, {1, false}));
+    cmd->add_option("--teacher-noise", d.teacher.noise, "Per-pixel noise of the teacher before its blur, relative to its range")
+        ->check(vita::app::at_least(0));
+    cmd->add_option("--teacher-blur", d.teacher.blur_sigma, "Blur of the teacher (pixels)")
+        ->check(vita::app::at_least(0));
+    cmd->add_option("--teacher-missing", d.teacher.missing_fraction, "Fraction of teacher pixels left missing (NaN)")
+        ->check(vita::app::in_interval({0}, {1, false}));
+    cmd->add_option("--max-slope", d.evaluation.max_slope_deg, "Evaluation label: steepest traversable slope (degrees)")
+        ->check(vita::app::in_interval({0, false}, {90}));
     cmd->add_option("--max-elevation", d.evaluation.max_elevation,
-                    "Evaluation label: highest traversable height above the local ground (m)");
-    cmd->add_option("--contact-sheet", args->sheet_scenes, "Scenes on the contact sheet (the first of each split first)");
-    cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)");
+                    "Evaluation label: highest traversable height above the local ground (m)")
+        ->check(vita::app::greater_than(0));
+    cmd->add_option("--contact-sheet", args->sheet_scenes, "Scenes on the contact sheet (the first of each split first)")
+        ->check(vita::app::at_least(0));
+    cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->check(vita::app::at_least(0));
     cmd->add_flag("--evaluate", args->evaluate,
                   "Also compute the geometric pseudo-labels (vita::geometry) on every teacher depth map, print how well "
                   "they recover the true slope and elevation, and write evaluation.json and figure_geometry.png");

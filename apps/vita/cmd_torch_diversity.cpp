@@ -29,6 +29,7 @@
 #include <vita/version.hpp>
 
 #include "commands.hpp"
+#include "numeric_option.hpp"
 #include "registry.hpp"
 #include "tiles.hpp"
 #include "training_data.hpp"
@@ -235,14 +236,18 @@ void add_diversity(CLI::App& parent)
     cmd->add_option("--label-encoding", run->data.label_encoding,
                     "plain folders: label PNG values: binary_0_1, binary_0_255 or a class-map JSON file")
         ->capture_default_str();
-    cmd->add_option("--images", run->images, "figure rows: the first N images of the split")->capture_default_str();
+    cmd->add_option("--images", run->images, "figure rows: the first N images of the split")->capture_default_str()
+        ->check(vita::app::at_least(0));
     cmd->add_option("--band", run->band, "half-width of the boundary band in pixels, at the model's input size")
         ->capture_default_str()
-        ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--batch", run->batch, "images per forward pass")->capture_default_str()->check(CLI::PositiveNumber);
+        ->check(vita::app::at_least(0));
+    cmd->add_option("--batch", run->batch, "images per forward pass")->capture_default_str()
+        ->check(vita::app::greater_than(0));
     cmd->add_option("--device", run->device, "cpu, cuda or cuda:<i>")->capture_default_str();
-    cmd->add_option("--threads", run->threads, "intra-op threads (0: LibTorch's default)")->check(CLI::NonNegativeNumber);
-    cmd->add_option("--workers", run->workers, "data loader threads")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--threads", run->threads, "intra-op threads (0: LibTorch's default)")
+        ->check(vita::app::at_least(0));
+    cmd->add_option("--workers", run->workers, "data loader threads")->capture_default_str()
+        ->check(vita::app::greater_than(0));
     cmd->callback([run] { diversity(*run); });
 }
 

@@ -38,6 +38,7 @@
 #include "commands.hpp"
 #include "corrupt_layout.hpp"
 #include "dataset_spec.hpp"
+#include "numeric_option.hpp"
 #include "registry.hpp"
 #include "tiles.hpp"
 #include "training_data.hpp"
@@ -236,6 +237,7 @@ void evaluate(const eval_run& run)
     by_severity.x_label = "severity";
     by_severity.y_label = "IoU / precision of T";
     by_severity.y_range = {0, 1};
+    by_severity.integer_x = true;
     std::ofstream corruption_md;
     std::ostringstream breakdown_md;  // per corruption, the mean over severities (report.md)
     if (!corruptions.empty()) {
@@ -483,11 +485,15 @@ void add_eval(CLI::App& parent)
     cmd->add_option("--label-encoding", run->data.label_encoding,
                     "plain folders: label PNG values: binary_0_1, binary_0_255 or a class-map JSON file (as vita data check --labels)")
         ->capture_default_str();
-    cmd->add_option("--panels", run->panels, "qualitative panels per domain")->capture_default_str();
-    cmd->add_option("--batch", run->batch, "images per forward pass")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--panels", run->panels, "qualitative panels per domain")->capture_default_str()
+        ->check(vita::app::at_least(0));
+    cmd->add_option("--batch", run->batch, "images per forward pass")->capture_default_str()
+        ->check(vita::app::greater_than(0));
     cmd->add_option("--device", run->device, "cpu, cuda or cuda:<i>")->capture_default_str();
-    cmd->add_option("--threads", run->threads, "intra-op threads (0: LibTorch's default)")->check(CLI::NonNegativeNumber);
-    cmd->add_option("--workers", run->workers, "data loader threads")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--threads", run->threads, "intra-op threads (0: LibTorch's default)")
+        ->check(vita::app::at_least(0));
+    cmd->add_option("--workers", run->workers, "data loader threads")->capture_default_str()
+        ->check(vita::app::greater_than(0));
     cmd->add_option("--corruptions", run->corruptions,
                     "the corruptions of the domains marked corrupt= (none marked: of every domain, on the fly): 'all' "
                     "(the 15 of ImageNet-C, the default with corrupt=) or a list (gaussian_noise,fog,…); each "

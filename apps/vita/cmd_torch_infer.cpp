@@ -33,6 +33,7 @@
 #include <vita/nn/sam2/transforms.hpp>
 
 #include "commands.hpp"
+#include "numeric_option.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
 
@@ -204,11 +205,12 @@ void add_infer(CLI::App& parent)
         ->check(CLI::ExistingFile);
     cmd->add_option("--images", run->images, "folder of images (png, jpg, jpeg, bmp, tif, tiff, webp)")->required();
     cmd->add_option("--out", run->out, "output folder, created if needed")->required();
-    cmd->add_option("--batch", run->batch, "images per forward pass")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--batch", run->batch, "images per forward pass")->capture_default_str()
+        ->check(vita::app::greater_than(0));
     cmd->add_option("--device", run->device, "cpu or cuda")->capture_default_str()->check(CLI::IsMember({"cpu", "cuda"}));
     cmd->add_option("--threads", run->threads, "CPU threads for LibTorch; 0 keeps LibTorch's default")
         ->capture_default_str()
-        ->check(CLI::NonNegativeNumber);
+        ->check(vita::app::at_least(0));
     cmd->add_option("--format", run->format, "npy (float32) or png16 (value x 65535)")
         ->capture_default_str()
         ->check(CLI::IsMember({"npy", "png16"}));

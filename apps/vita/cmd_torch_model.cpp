@@ -26,6 +26,7 @@
 
 #include "commands.hpp"
 #include "config_file.hpp"
+#include "numeric_option.hpp"
 #include "registry.hpp"
 
 namespace vita::app {
@@ -138,7 +139,7 @@ void add_config_options(CLI::App& cmd, model_run& run)
                    "a preset (a1-genie, a2-su, a3-gd, a4-su-gd, a5-vita, each also with -cpu) or a YAML file "
                    "(examples/ablations/); repeat it to layer files over a preset, later keys winning");
     cmd.add_option("--image-size", run.image_size, "network input side S, a multiple of 32 (default: the configuration's)")
-        ->check(CLI::PositiveNumber);
+        ->check(vita::app::greater_than(0));
 }
 
 void add_model(CLI::App& parent)

@@ -30,6 +30,7 @@
 #include <vita/nn/sam2/transforms_opencv.hpp>
 
 #include "commands.hpp"
+#include "numeric_option.hpp"
 #include "registry.hpp"
 #include "sam2_config.hpp"
 
@@ -69,10 +70,10 @@ void add_common_options(CLI::App& cmd, sam2_run& run)
                run.size_given = true;
            },
            "network input side S, a multiple of 32 (default: 1024, or the image_size of a YAML config)")
-        ->check(CLI::PositiveNumber);
+        ->check(vita::app::greater_than(0));
     cmd.add_option("--threads", run.threads, "CPU threads for LibTorch; 0 keeps LibTorch's default")
         ->capture_default_str()
-        ->check(CLI::NonNegativeNumber);
+        ->check(vita::app::at_least(0));
 }
 
 /// The model options of `run` that need no checkpoint (a named size or a YAML config), checked

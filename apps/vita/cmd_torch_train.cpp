@@ -49,6 +49,7 @@
 #include "commands.hpp"
 #include "config_file.hpp"
 #include "launch.hpp"
+#include "numeric_option.hpp"
 #include "registry.hpp"
 #include "training_data.hpp"
 
@@ -117,6 +118,7 @@ void plot_losses(const std::filesystem::path& log, const std::filesystem::path& 
     chart.x_label = "optimiser step";
     chart.y_label = "loss";
     chart.log_y = true;
+    chart.integer_x = true;
     for (const char* name : {"total", "L_sem", "L_geo", "L_distill"})
         chart.series.push_back({name, {}, {}});
     for (std::string line; std::getline(in, line);) {
@@ -470,25 +472,29 @@ void add_train(CLI::App& parent)
     cmd->add_option("--out", run->out, "the run folder")->required();
     cmd->add_option("--init", run->init, "an official SAM2 checkpoint to initialise from")->check(CLI::ExistingFile);
     cmd->add_flag("--resume", run->resume, "continue the run in --out from its last.pt");
-    cmd->add_option("--epochs", run->epochs, "override train.epochs")->check(CLI::PositiveNumber);
-    cmd->add_option("--max-steps", run->max_steps, "override train.max_steps (0: all epochs)")->check(CLI::NonNegativeNumber);
-    cmd->add_option("--batch-size", run->batch_size, "override train.batch_size (global)")->check(CLI::PositiveNumber);
+    cmd->add_option("--epochs", run->epochs, "override train.epochs")->check(vita::app::greater_than(0));
+    cmd->add_option("--max-steps", run->max_steps, "override train.max_steps (0: all epochs)")
+        ->check(vita::app::at_least(0));
+    cmd->add_option("--batch-size", run->batch_size, "override train.batch_size (global)")
+        ->check(vita::app::greater_than(0));
     cmd->add_option("--device", run->device, "cpu, cuda or cuda:<i>")->capture_default_str();
-    cmd->add_option("--threads", run->threads, "intra-op threads (0: LibTorch's default)")->check(CLI::NonNegativeNumber);
-    cmd->add_option("--workers", run->workers, "data loader threads")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--threads", run->threads, "intra-op threads (0: LibTorch's default)")
+        ->check(vita::app::at_least(0));
+    cmd->add_option("--workers", run->workers, "data loader threads")->capture_default_str()
+        ->check(vita::app::greater_than(0));
     cmd->add_option("--nproc-per-node", run->nproc_per_node,
                     "data-parallel worker processes on this machine (torchrun's environment; each rank a shard of every "
                     "epoch, gradients all-reduced; several machines: start each rank with RANK, WORLD_SIZE, LOCAL_RANK, "
                     "MASTER_ADDR, MASTER_PORT set, see docs/distributed.md)")
         ->capture_default_str()
-        ->check(CLI::Range(1, 256));
+        ->check(vita::app::in_interval({1}, {256}));
     cmd->add_option("--dist-backend", run->dist_backend, "gloo or nccl (default: nccl on CUDA, gloo otherwise)")
         ->check(CLI::IsMember({"gloo", "nccl"}));
     cmd->add_option("--dist-store", run->dist_store, "rendezvous: tcp (MASTER_ADDR:MASTER_PORT) or file:<path>")
         ->capture_default_str();
     cmd->add_option("--dist-timeout", run->dist_timeout, "seconds a collective waits for a slow or dead rank")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(vita::app::greater_than(0));
     cmd->callback([run] { train(*run); });
 }
 

@@ -42,11 +42,6 @@ expect 2 "--depth-kind: disparity not in {depth,inverse_depth} (see 'vita pseudo
     -- "$vita" pseudo-labels --depth "$work" --labels "$work" --out "$work/pl" --depth-kind disparity
 expect 2 "--occlusion: sideways not in {one-sided,keep,invalid}" -- "${pl[@]}" --occlusion sideways
 expect 2 "--on-error: ignore not in {stop,skip}" -- "${pl[@]}" --on-error ignore
-expect 2 "--beta: Value -1 not in range 0" -- "${pl[@]}" --beta -1
-expect 2 "--depth-scale: Value 0 not in range 0" -- "${pl[@]}" --depth-scale 0
-expect 2 "--edge-ratio: Value 0.5 not in range" -- "${pl[@]}" --edge-ratio 0.5
-expect 2 "--irls-iterations: Value 0 not in range" -- "${pl[@]}" --irls-iterations 0
-expect 2 "--threads: Value -2 not in range 0" -- "${pl[@]}" --threads -2
 expect 2 "--shard: must read i/n (e.g. 0/4), got '1-4' (see 'vita pseudo-labels --help')" -- "${pl[@]}" --shard 1-4
 expect 2 "--shard: i/n needs 0 <= i < n, got '4/4'" -- "${pl[@]}" --shard 4/4
 expect 2 "--fallback-prior: height and width must lie in (0, 1], got 1.500000" -- "${pl[@]}" --fallback-prior 0.25,1.5
@@ -54,6 +49,77 @@ expect 2 "--intrinsics: fx and fy must be > 0 and all four finite" -- "${pl[@]}"
 expect 2 "--intrinsics: At least 4 required but received 3" -- "${pl[@]}" --intrinsics 1,2,3
 expect 2 "vita: error: --depth-quantum: '-1' is neither 'auto' nor a number >= 0 (see 'vita pseudo-labels --help')" \
     -- "${pl[@]}" --depth-quantum -1
+# Every numeric option of every command refuses a value out of its bounds with status 2 and one
+# line under 120 characters that names the option, the bound and the value as typed:
+#   vita: error: --epochs: must be > 0, got -3 (see 'vita train --help')
+# bounded <option> <bad value> <bound> -- <command with its required options>
+bounded() {
+    local option=$1 value=$2 bound=$3
+    shift 4
+    local line
+    line=$("$@" "$option" "$value" 2>&1 >/dev/null | head -1)
+    if [ "${#line}" -ge 120 ]; then
+        echo "FAIL: ${#line} characters, expected < 120: $* $option $value"; echo "  stderr: $line"
+        failures=$((failures + 1))
+    fi
+    expect 2 "vita: error: $option: must be $bound, got $value (see '" -- "$@" "$option" "$value"
+}
+synth=("$vita" synth --out "$work/s")
+bounded --scenes 0 "> 0" -- "${synth[@]}"
+bounded --size -5 "> 0" -- "${synth[@]}"
+bounded --split-fractions -0.1 ">= 0" -- "${synth[@]}"
+bounded --hfov 180 "in (0, 180)" -- "${synth[@]}"
+bounded --fog-probability 1.5 "in [0, 1]" -- "${synth[@]}"
+bounded --low-light-probability -1 "in [0, 1]" -- "${synth[@]}"
+bounded --object-density -1 ">= 0" -- "${synth[@]}"
+bounded --teacher-distortion 1 "in [0, 1)" -- "${synth[@]}"
+bounded --teacher-noise -1 ">= 0" -- "${synth[@]}"
+bounded --teacher-blur -0.5 ">= 0" -- "${synth[@]}"
+bounded --teacher-missing 1 "in [0, 1)" -- "${synth[@]}"
+bounded --max-slope 0 "in (0, 90]" -- "${synth[@]}"
+bounded --max-elevation 0 "> 0" -- "${synth[@]}"
+bounded --contact-sheet -1 ">= 0" -- "${synth[@]}"
+bounded --threads -1 ">= 0" -- "${synth[@]}"
+bounded --threads nan ">= 0" -- "${synth[@]}"
+bounded --size inf "> 0" -- "${synth[@]}"
+bounded --depth-scale 0 "> 0" -- "${pl[@]}"
+bounded --irls-iterations 0 "in [1, 1000]" -- "${pl[@]}"
+bounded --edge-ratio 0.5 "> 1" -- "${pl[@]}"
+bounded --jump-quanta -1 ">= 0" -- "${pl[@]}"
+bounded --beta -1 "> 0" -- "${pl[@]}"
+bounded --threads -2 ">= 0" -- "${pl[@]}"
+bounded --threads -1 ">= 0" -- "$vita" corrupt --in "$work" --out "$work/c"
+bounded --depth-scale 0 "> 0" -- "$vita" data check --dataset folder --root "$work"
+bounded --threads -1 ">= 0" -- "$vita" data check --dataset folder --root "$work"
+if [ "$with_sam2" = 1 ]; then
+    printf 'not a model' > "$work/model.pt"
+    train=("$vita" train --data "$work" --out "$work/t")
+    bounded --epochs -3 "> 0" -- "${train[@]}"
+    bounded --max-steps -1 ">= 0" -- "${train[@]}"
+    bounded --batch-size 0 "> 0" -- "${train[@]}"
+    bounded --threads -1 ">= 0" -- "${train[@]}"
+    bounded --workers 0 "> 0" -- "${train[@]}"
+    bounded --nproc-per-node 0 "in [1, 256]" -- "${train[@]}"
+    bounded --dist-timeout 0 "> 0" -- "${train[@]}"
+    eval=("$vita" eval --model "$work/model.pt" --data "$work")
+    bounded --panels -1 ">= 0" -- "${eval[@]}"
+    bounded --batch 0 "> 0" -- "${eval[@]}"
+    bounded --threads -1 ">= 0" -- "${eval[@]}"
+    bounded --workers 0 "> 0" -- "${eval[@]}"
+    infer=("$vita" infer --model "$work/model.pt" --images "$work" --out "$work/i")
+    bounded --batch 0 "> 0" -- "${infer[@]}"
+    bounded --threads -1 ">= 0" -- "${infer[@]}"
+    diversity=("$vita" diversity --model "a=$work/model.pt" --model "b=$work/model.pt" --data "$work")
+    bounded --images -1 ">= 0" -- "${diversity[@]}"
+    bounded --band -1 ">= 0" -- "${diversity[@]}"
+    bounded --batch 0 "> 0" -- "${diversity[@]}"
+    bounded --threads -1 ">= 0" -- "${diversity[@]}"
+    bounded --workers 0 "> 0" -- "${diversity[@]}"
+    bounded --image-size 0 "> 0" -- "$vita" model info --config a5-vita
+    sam2=("$vita" sam2 encode --checkpoint "$work/model.pt" --image "$work/model.pt" --out "$work/o")
+    bounded --size 0 "> 0" -- "${sam2[@]}"
+    bounded --threads -1 ">= 0" -- "${sam2[@]}"
+fi
 expect 2 "vita: error: A subcommand is required (see 'vita data --help')" -- "$vita" data
 expect 2 "vita: error: --dataset is required (see 'vita data check --help')" -- "$vita" data check --root "$work"
 expect 1 "does not exist" -- "$vita" data check --dataset cityscapes --root "$work" --split val
