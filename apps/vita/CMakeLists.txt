@@ -113,6 +113,15 @@ if(VITA_BUILD_TESTS)
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/train_eval.sh ${_cli} ${_work}-train)
     set_tests_properties("cli: train and eval end to end, resume after a stop and after SIGKILL, broken data named"
       PROPERTIES TIMEOUT 900 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+    # Killed right after each checkpoint write (an LD_PRELOAD shim of rename(2)), a run resumes.
+    add_library(vita_test_kill_at_rename MODULE test/kill_at_rename.cpp)
+    target_link_libraries(vita_test_kill_at_rename PRIVATE ${CMAKE_DL_LIBS})
+    add_dependencies(vita_cli vita_test_kill_at_rename)
+    add_test(NAME "cli: train killed right after each checkpoint write resumes to the same last.pt and best.pt"
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/checkpoint_kill.sh ${_cli} $<TARGET_FILE:vita_test_kill_at_rename>
+              ${_work}-kill)
+    set_tests_properties("cli: train killed right after each checkpoint write resumes to the same last.pt and best.pt"
+      PROPERTIES TIMEOUT 300 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
     add_test(NAME "cli: eval writes one Table II report over a GOOSE tree, a folder and their corrupted copies"
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/eval_datasets.sh ${_cli} ${_work}-datasets)
     set_tests_properties("cli: eval writes one Table II report over a GOOSE tree, a folder and their corrupted copies"

@@ -284,6 +284,9 @@ void train(const train_run& run)
     vt::Trainer trainer(model, config, options, steps_per_epoch);
     if (run.resume) {
         vt::load_training_checkpoint(last.string(), trainer);
+        const auto& p = trainer.progress();
+        if (main_rank && val_set && p.best_epoch == p.epoch && p.batch_in_epoch == 0)
+            vt::save_training_checkpoint(best.string(), trainer);  // last.pt ends the best epoch: best.pt may be missing
         if (main_rank)
             truncate_log(log, trainer.progress().step);
         say("vita train: resumed %s at epoch %lld, step %lld\n", last.string().c_str(),
@@ -323,9 +326,9 @@ void train(const train_run& run)
     const auto start_step = trainer.progress().step;
     std::int64_t images = 0;
     const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-    const auto validate = [&] {
+    const auto validate = [&] {  // true when the epoch's T IoU is the best so far
         if (!val_set)
-            return;
+            return false;
         // Each rank evaluates every world-th sample; the confusion counts are summed, so IoU,
         // precision and recall are exact; AP would need the histograms and is left out (−1).
         std::vector<std::size_t> mine;
@@ -359,8 +362,7 @@ void train(const train_run& run)
                         {"validation", {{"iou", t.iou}, {"precision", t.precision}, {"recall", t.recall}, {"ap", t.ap}}}}
                        .dump()
                 << std::endl;
-        if (improved && main_rank)
-            vt::save_training_checkpoint(best.string(), trainer);
+        return improved;
     };
     const auto checkpoint = [&] {
         if (main_rank)
@@ -428,11 +430,16 @@ void train(const train_run& run)
                 std::_Exit(130);
             }
         }
+        bool improved = false;
         if (trainer.progress().batch_in_epoch >= steps_per_epoch) {
             trainer.end_epoch();
-            validate();
+            improved = validate();
         }
+        // last.pt before best.pt, from the same state: a run killed between the two writes resumes
+        // (and then rewrites best.pt, see --resume above)
         checkpoint();  // the epoch's end, or max_steps reached mid-epoch
+        if (improved && main_rank)
+            vt::save_training_checkpoint(best.string(), trainer);
     }
     if (!main_rank)
         return;
