@@ -40,8 +40,23 @@ struct launch_options
     /// collective names the dead peer within its timeout) before they get SIGTERM, then, 5 s
     /// later, SIGKILL.
     std::chrono::milliseconds grace{10000};
-    std::string program = "/proc/self/exe";  ///< what each worker executes, with this argv
+    /// What each worker executes, with this argv; empty: this program, by `this_program()`.
+    std::string program;
 };
+
+/// The resolved path of this program (readlink of /proc/self/exe), so that workers started from it
+/// show under its name (`vita`) in ps, top and htop, where an exec of /proc/self/exe itself names
+/// them `exe`; /proc/self/exe when the link cannot be read or no longer leads to an executable file
+/// (the program was replaced or deleted while it ran: the link then reads "<path> (deleted)").
+inline std::string this_program()
+{
+    std::string path(4096, '\0');
+    const ssize_t n = readlink("/proc/self/exe", path.data(), path.size());
+    if (n <= 0 || static_cast<std::size_t>(n) >= path.size())
+        return "/proc/self/exe";
+    path.resize(static_cast<std::size_t>(n));
+    return access(path.c_str(), X_OK) == 0 ? path : "/proc/self/exe";
+}
 
 namespace detail {
 
@@ -108,6 +123,7 @@ inline int run_workers(int argc, char** argv, int nproc, const launch_options& o
         throw argument_error("argument 'master_port' is " + std::to_string(options.master_port) +
                              "; expected a port in [1, 65535] (or 0: a free one)");
     const int port = options.master_port != 0 ? options.master_port : detail::free_port();
+    const std::string program = options.program.empty() ? this_program() : options.program;
     const int world = options.nnodes * nproc;
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     const std::string threads = std::to_string(std::max(1u, cores / static_cast<unsigned>(nproc)));
@@ -141,8 +157,8 @@ inline int run_workers(int argc, char** argv, int nproc, const launch_options& o
             setenv("MASTER_ADDR", options.master_addr.c_str(), 1);
             setenv("MASTER_PORT", std::to_string(port).c_str(), 1);
             setenv("OMP_NUM_THREADS", threads.c_str(), 0);
-            execv(options.program.c_str(), args.data());
-            std::fprintf(stderr, "vita: cannot start worker rank %d: %s: %s\n", rank, options.program.c_str(),
+            execv(program.c_str(), args.data());
+            std::fprintf(stderr, "vita: cannot start worker rank %d: %s: %s\n", rank, program.c_str(),
                          std::strerror(errno));
             _exit(127);
         }

@@ -124,6 +124,15 @@ int train(const train_options& o, int argc, char** argv)
         throw CLI::ValidationError("--global-batch", std::to_string(o.global_batch) + " is not a multiple of the " +
                                                          std::to_string(world) + " ranks");
     const auto local_batch = static_cast<std::size_t>(o.global_batch) / world;
+    if (env) {  // started by the launcher, which executes this program by its resolved path
+        char name[64] = {};
+        if (std::FILE* comm = std::fopen("/proc/self/comm", "r")) {
+            if (std::fgets(name, sizeof name, comm))
+                name[std::strcspn(name, "\n")] = '\0';
+            std::fclose(comm);
+        }
+        std::printf("dist_worker: rank %zu of %zu runs as '%s'\n", rank, world, name);
+    }
 
     // The same data on every rank; different initial weights on every rank (the broadcast must fix them).
     torch::manual_seed(static_cast<std::uint64_t>(o.seed));
