@@ -119,6 +119,14 @@ if [ "$with_sam2" = 1 ]; then
     sam2=("$vita" sam2 encode --checkpoint "$work/model.pt" --image "$work/model.pt" --out "$work/o")
     bounded --size 0 "> 0" -- "${sam2[@]}"
     bounded --threads -1 ">= 0" -- "${sam2[@]}"
+    pretrain=("$vita" sam2 pretrain --out "$work/p" --config tiny)
+    for o in --size --steps --batch-size --masks-per-image --log-every; do bounded "$o" 0 "> 0" -- "${pretrain[@]}"; done
+    for o in --corrections --mask-only --loss-size --lr-encoder --lr-decoder --weight-decay --grad-clip --warmup \
+             --eval-scenes --checkpoint-every --threads; do
+        bounded "$o" -1 ">= 0" -- "${pretrain[@]}"
+    done
+    bounded --box-probability 1.5 "in [0, 1]" -- "${pretrain[@]}"
+    bounded --final-lr-ratio -0.5 "in [0, 1]" -- "${pretrain[@]}"
 fi
 expect 2 "vita: error: A subcommand is required (see 'vita data --help')" -- "$vita" data
 expect 2 "vita: error: --dataset is required (see 'vita data check --help')" -- "$vita" data check --root "$work"
