@@ -14,6 +14,7 @@
 #include <vita/cv/image_io.hpp>
 
 #include "map_sequence.hpp"
+#include "numeric_option.hpp"
 
 namespace vita::app {
 
@@ -30,11 +31,15 @@ inline void add_bev_frame_options(CLI::App& cmd, bev_frame_options& o)
     cmd.add_flag("--bev", o.enabled, "also write each image's bird's-eye map (needs --bev-depth and --intrinsics; docs/bev.md)");
     cmd.add_option("--bev-depth", o.depth, "--bev: folder of metric depth <stem>.npy (m) or 16-bit <stem>.png (m x --depth-scale)");
     cmd.add_option("--intrinsics", o.intrinsics, "--bev: file with fx fy cx cy in pixels of the images");
-    cmd.add_option("--mount-height", o.mount_height, "--bev: camera height above the ground (m)")->capture_default_str();
+    cmd.add_option("--mount-height", o.mount_height, "--bev: camera height above the ground (m)")->capture_default_str()
+        ->check(vita::app::greater_than(0));
     cmd.add_option("--mount-pitch", o.mount_pitch, "--bev: camera pitch down (degrees)")->capture_default_str();
-    cmd.add_option("--bev-size", o.size, "--bev: side of the robot-centred grid (m)")->capture_default_str();
-    cmd.add_option("--bev-resolution", o.resolution, "--bev: cell side (m)")->capture_default_str();
-    cmd.add_option("--depth-scale", o.depth_scale, "--bev: 16-bit PNG depth: metres = value / scale (ORFD: 256)")->capture_default_str();
+    cmd.add_option("--bev-size", o.size, "--bev: side of the robot-centred grid (m)")->capture_default_str()
+        ->check(vita::app::greater_than(0));
+    cmd.add_option("--bev-resolution", o.resolution, "--bev: cell side (m)")->capture_default_str()
+        ->check(vita::app::greater_than(0));
+    cmd.add_option("--depth-scale", o.depth_scale, "--bev: 16-bit PNG depth: metres = value / scale (ORFD: 256)")->capture_default_str()
+        ->check(vita::app::greater_than(0));
 }
 
 /// Writes <out>/<stem>_bev.{pgm,yaml,png} and <out>/<stem>_bev/ for one image of rows × cols.

@@ -30,6 +30,7 @@
 
 #include "commands.hpp"
 #include "map_sequence.hpp"
+#include "numeric_option.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
 
@@ -200,22 +201,23 @@ void add_map(CLI::App& parent)
     cmd->add_option("--poses", run->poses, "pose file (default FRAMES/poses.txt)")->check(CLI::ExistingFile);
     cmd->add_option("--pose-format", run->pose_format, "tum: robot poses; kitti: camera poses (3 x 4)")
         ->check(CLI::IsMember({"tum", "kitti"}));
-    cmd->add_option("--resolution", run->resolution, "rolling window: cell side (m)")->check(CLI::PositiveNumber);
-    cmd->add_option("--size", run->size, "rolling window: side (m), centred on the robot")->check(CLI::PositiveNumber);
-    cmd->add_option("--depth-scale", run->depth_scale, "16-bit PNG depth: metres = value / scale (ORFD: 256)")->check(CLI::PositiveNumber);
-    cmd->add_option("--max-range", run->max_range, "pixels farther than this (m) are skipped")->check(CLI::PositiveNumber);
+    cmd->add_option("--resolution", run->resolution, "rolling window: cell side (m)")->check(vita::app::greater_than(0));
+    cmd->add_option("--size", run->size, "rolling window: side (m), centred on the robot")->check(vita::app::greater_than(0));
+    cmd->add_option("--depth-scale", run->depth_scale, "16-bit PNG depth: metres = value / scale (ORFD: 256)")->check(vita::app::greater_than(0));
+    cmd->add_option("--max-range", run->max_range, "pixels farther than this (m) are skipped")->check(vita::app::greater_than(0));
     cmd->add_option("--max-height", run->max_height, "points higher above the robot's ground plane (m) are skipped")
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--decay", run->decay, "evidence kept per frame, in (0, 1]");
+        ->check(vita::app::greater_than(0));
+    cmd->add_option("--decay", run->decay, "evidence kept per frame, in (0, 1]")
+        ->check(vita::app::in_interval({0, false}, {1}));
     cmd->add_option("--mount-height", run->mount_height, "camera height (m) instead of extrinsics.txt (with --mount-pitch)")
-        ->check(CLI::PositiveNumber);
+        ->check(vita::app::greater_than(0));
     cmd->add_option("--mount-pitch", run->mount_pitch, "camera pitch down (degrees), with --mount-height");
     cmd->add_option("--cell-policy", run->cell_policy, "pixels of a cell: mean (confidence-weighted) or worst")
         ->check(CLI::IsMember({"mean", "worst"}));
     cmd->add_option("--update", run->update, "frames of a cell: weighted (confidence-weighted mean) or log-odds")
         ->check(CLI::IsMember({"weighted", "log-odds"}));
     cmd->add_option("--nav2-mode", run->nav2, "raw (cost 0-100, 255 unknown) or trinary")->check(CLI::IsMember({"raw", "trinary"}));
-    cmd->add_option("--picture-scale", run->picture_scale, "pixels per cell of map.png")->check(CLI::Range(1, 16));
+    cmd->add_option("--picture-scale", run->picture_scale, "pixels per cell of map.png")->check(vita::app::in_interval({1}, {16}));
     cmd->callback([run] { run_map(*run); });
 }
 

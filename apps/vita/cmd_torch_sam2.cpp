@@ -43,6 +43,7 @@
 #include <vita/version.hpp>
 
 #include "commands.hpp"
+#include "numeric_option.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
 #include "sam2_config.hpp"
@@ -85,10 +86,10 @@ void add_common_options(CLI::App& cmd, sam2_run& run)
                run.size_given = true;
            },
            "network input side S, a multiple of 32 (default: 1024, or the image_size of a YAML config)")
-        ->check(CLI::PositiveNumber);
+        ->check(vita::app::greater_than(0));
     cmd.add_option("--threads", run.threads, "CPU threads for LibTorch; 0 keeps LibTorch's default")
         ->capture_default_str()
-        ->check(CLI::NonNegativeNumber);
+        ->check(vita::app::at_least(0));
 }
 
 /// The model options of `run` that need no checkpoint (a named size or a YAML config), checked
@@ -573,17 +574,18 @@ void add_sam2(CLI::App& parent)
                                    "loss_curves.png, contact_sheet.png")->required();
     pt->add_flag("--resume", p.resume, "continue the run in --out from last.pt with its own settings");
     pt->add_option("--size", p.size, "input side S for a named size (default 1024; a YAML gives its own image_size)")
-        ->check(CLI::PositiveNumber);
-    pt->add_option("--steps", p.steps, "optimiser steps")->capture_default_str()->check(CLI::PositiveNumber);
-    pt->add_option("--batch-size", p.batch_size, "scenes per step")->capture_default_str()->check(CLI::PositiveNumber);
+        ->check(vita::app::greater_than(0));
+    pt->add_option("--steps", p.steps, "optimiser steps")->capture_default_str()->check(vita::app::greater_than(0));
+    pt->add_option("--batch-size", p.batch_size, "scenes per step")->capture_default_str()
+        ->check(vita::app::greater_than(0));
     pt->add_option("--masks-per-image", p.masks_per_image, "segments drawn per scene (SAM: up to 64)")
-        ->capture_default_str()->check(CLI::PositiveNumber);
+        ->capture_default_str()->check(vita::app::greater_than(0));
     pt->add_option("--corrections", p.corrections, "corrective-click iterations after the first prompt (SAM: 8)")
-        ->capture_default_str()->check(CLI::NonNegativeNumber);
+        ->capture_default_str()->check(vita::app::at_least(0));
     pt->add_option("--mask-only", p.mask_only, "iterations without a new click, the previous mask as prompt (SAM: 2)")
-        ->capture_default_str()->check(CLI::NonNegativeNumber);
+        ->capture_default_str()->check(vita::app::at_least(0));
     pt->add_option("--box-probability", p.box_probability, "chance that a step starts from boxes instead of clicks (SAM2: 0.5)")
-        ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+        ->capture_default_str()->check(vita::app::in_interval({0}, {1}));
     pt->add_option("--feed-back-mask", p.feed_back_mask,
                    "feed each prediction's low-res logits back as the next mask prompt: true = SAM's loop, false = "
                    "SAM2's (clicks only)")
@@ -592,27 +594,28 @@ void add_sam2(CLI::App& parent)
     pt->add_option("--loss-size", p.loss_size,
                    "side at which the mask losses are computed, 0 = the image's (SAM2); the decoder's grid S/4 is "
                    "~16x cheaper")
-        ->capture_default_str()->check(CLI::NonNegativeNumber);
+        ->capture_default_str()->check(vita::app::at_least(0));
     pt->add_option("--lr-encoder", p.lr_encoder, "AdamW rate of the image encoder")->capture_default_str()
-        ->check(CLI::NonNegativeNumber);
+        ->check(vita::app::at_least(0));
     pt->add_option("--lr-decoder", p.lr_decoder, "AdamW rate of the prompt encoder and mask decoder")->capture_default_str()
-        ->check(CLI::NonNegativeNumber);
+        ->check(vita::app::at_least(0));
     pt->add_option("--weight-decay", p.weight_decay, "decoupled weight decay on matrices and kernels (SAM2: 0.1)")
-        ->capture_default_str()->check(CLI::NonNegativeNumber);
+        ->capture_default_str()->check(vita::app::at_least(0));
     pt->add_option("--grad-clip", p.grad_clip, "max global gradient norm, 0 = none")->capture_default_str()
-        ->check(CLI::NonNegativeNumber);
+        ->check(vita::app::at_least(0));
     pt->add_option("--warmup", p.warmup, "linear warm-up steps of the cosine schedule")->capture_default_str()
-        ->check(CLI::NonNegativeNumber);
+        ->check(vita::app::at_least(0));
     pt->add_option("--final-lr-ratio", p.final_lr_ratio, "cosine end value as a fraction of the rates")
-        ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+        ->capture_default_str()->check(vita::app::in_interval({0}, {1}));
     pt->add_option("--seed", p.seed, "initialisation, scenes, masks and prompts")->capture_default_str();
     pt->add_option("--eval-scenes", p.eval_scenes, "held-out scenes per biome for eval.md (0: no evaluation)")
-        ->capture_default_str()->check(CLI::NonNegativeNumber);
-    pt->add_option("--log-every", p.log_every, "steps per progress line")->capture_default_str()->check(CLI::PositiveNumber);
+        ->capture_default_str()->check(vita::app::at_least(0));
+    pt->add_option("--log-every", p.log_every, "steps per progress line")->capture_default_str()
+        ->check(vita::app::greater_than(0));
     pt->add_option("--checkpoint-every", p.checkpoint_every, "steps between checkpoints (0: at the end only)")
-        ->capture_default_str()->check(CLI::NonNegativeNumber);
+        ->capture_default_str()->check(vita::app::at_least(0));
     pt->add_option("--threads", p.threads, "CPU threads for LibTorch; 0 keeps LibTorch's default")->capture_default_str()
-        ->check(CLI::NonNegativeNumber);
+        ->check(vita::app::at_least(0));
     pt->callback([run_pretrain] { pretrain(*run_pretrain); });
 }
 

@@ -48,6 +48,7 @@
 #include "commands.hpp"
 #include "config_file.hpp"
 #include "launch.hpp"
+#include "numeric_option.hpp"
 #include "registry.hpp"
 #include "training_log.hpp"
 #include "training_data.hpp"
@@ -220,6 +221,9 @@ void train(const train_run& run)
     vt::Trainer trainer(model, config, options, steps_per_epoch);
     if (run.resume) {
         vt::load_training_checkpoint(last.string(), trainer);
+        const auto& p = trainer.progress();
+        if (main_rank && val_set && p.best_epoch == p.epoch && p.batch_in_epoch == 0)
+            vt::save_training_checkpoint(best.string(), trainer);  // last.pt ends the best epoch: best.pt may be missing
         if (main_rank)
             truncate_log(log, trainer.progress().step);
         say("vita train: resumed %s at epoch %lld, step %lld\n", last.string().c_str(),
@@ -259,9 +263,9 @@ void train(const train_run& run)
     const auto start_step = trainer.progress().step;
     std::int64_t images = 0;
     const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-    const auto validate = [&] {
+    const auto validate = [&] {  // true when the epoch's T IoU is the best so far
         if (!val_set)
-            return;
+            return false;
         // Each rank evaluates every world-th sample; the confusion counts are summed, so IoU,
         // precision and recall are exact; AP would need the histograms and is left out (−1).
         std::vector<std::size_t> mine;
@@ -295,8 +299,7 @@ void train(const train_run& run)
                         {"validation", {{"iou", t.iou}, {"precision", t.precision}, {"recall", t.recall}, {"ap", t.ap}}}}
                        .dump()
                 << std::endl;
-        if (improved && main_rank)
-            vt::save_training_checkpoint(best.string(), trainer);
+        return improved;
     };
     const auto checkpoint = [&] {
         if (main_rank)
@@ -364,11 +367,16 @@ void train(const train_run& run)
                 std::_Exit(130);
             }
         }
+        bool improved = false;
         if (trainer.progress().batch_in_epoch >= steps_per_epoch) {
             trainer.end_epoch();
-            validate();
+            improved = validate();
         }
+        // last.pt before best.pt, from the same state: a run killed between the two writes resumes
+        // (and then rewrites best.pt, see --resume above)
         checkpoint();  // the epoch's end, or max_steps reached mid-epoch
+        if (improved && main_rank)
+            vt::save_training_checkpoint(best.string(), trainer);
     }
     if (!main_rank)
         return;
@@ -408,25 +416,29 @@ void add_train(CLI::App& parent)
     cmd->add_option("--out", run->out, "the run folder")->required();
     cmd->add_option("--init", run->init, "an official SAM2 checkpoint to initialise from")->check(CLI::ExistingFile);
     cmd->add_flag("--resume", run->resume, "continue the run in --out from its last.pt");
-    cmd->add_option("--epochs", run->epochs, "override train.epochs")->check(CLI::PositiveNumber);
-    cmd->add_option("--max-steps", run->max_steps, "override train.max_steps (0: all epochs)")->check(CLI::NonNegativeNumber);
-    cmd->add_option("--batch-size", run->batch_size, "override train.batch_size (global)")->check(CLI::PositiveNumber);
+    cmd->add_option("--epochs", run->epochs, "override train.epochs")->check(vita::app::greater_than(0));
+    cmd->add_option("--max-steps", run->max_steps, "override train.max_steps (0: all epochs)")
+        ->check(vita::app::at_least(0));
+    cmd->add_option("--batch-size", run->batch_size, "override train.batch_size (global)")
+        ->check(vita::app::greater_than(0));
     cmd->add_option("--device", run->device, "cpu, cuda or cuda:<i>")->capture_default_str();
-    cmd->add_option("--threads", run->threads, "intra-op threads (0: LibTorch's default)")->check(CLI::NonNegativeNumber);
-    cmd->add_option("--workers", run->workers, "data loader threads")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--threads", run->threads, "intra-op threads (0: LibTorch's default)")
+        ->check(vita::app::at_least(0));
+    cmd->add_option("--workers", run->workers, "data loader threads")->capture_default_str()
+        ->check(vita::app::greater_than(0));
     cmd->add_option("--nproc-per-node", run->nproc_per_node,
                     "data-parallel worker processes on this machine (torchrun's environment; each rank a shard of every "
                     "epoch, gradients all-reduced; several machines: start each rank with RANK, WORLD_SIZE, LOCAL_RANK, "
                     "MASTER_ADDR, MASTER_PORT set, see docs/distributed.md)")
         ->capture_default_str()
-        ->check(CLI::Range(1, 256));
+        ->check(vita::app::in_interval({1}, {256}));
     cmd->add_option("--dist-backend", run->dist_backend, "gloo or nccl (default: nccl on CUDA, gloo otherwise)")
         ->check(CLI::IsMember({"gloo", "nccl"}));
     cmd->add_option("--dist-store", run->dist_store, "rendezvous: tcp (MASTER_ADDR:MASTER_PORT) or file:<path>")
         ->capture_default_str();
     cmd->add_option("--dist-timeout", run->dist_timeout, "seconds a collective waits for a slow or dead rank")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(vita::app::greater_than(0));
     cmd->callback([run] { train(*run); });
 }
 

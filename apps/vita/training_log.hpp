@@ -65,6 +65,7 @@ inline void plot_losses(const std::filesystem::path& log, const std::filesystem:
     chart.x_label = "optimiser step";
     chart.y_label = "loss";
     chart.log_y = true;
+    chart.integer_x = true;
     for (const auto& name : names)
         chart.series.push_back({name, {}, {}});
     for (std::string line; std::getline(in, line);) {
