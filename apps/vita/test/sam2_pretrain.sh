@@ -36,7 +36,10 @@ for f in sam2.pt sam2.yaml last.pt run.json metrics.jsonl eval.json eval.md loss
   test -s "$work/run/$f"
 done
 grep -q "| pretrained | snow |" "$work/run/eval.md"
-python3 - "$work/run" <<'PY'
+# Debian's python3 has torch (python3-torch); a python3 earlier on PATH may not.
+python=/usr/bin/python3
+[[ -x $python ]] || python=python3
+"$python" - "$work/run" <<'PY'
 import json, sys
 run = sys.argv[1]
 e = json.load(open(f"{run}/eval.json"))
