@@ -171,6 +171,15 @@ inline std::string scores_table(const std::vector<std::pair<std::string, prompte
     return t;
 }
 
+/// A copy of the continuous 8-bit BGR image `m` as a raster.
+inline cv::raster<std::uint8_t> raster_of(const ::cv::Mat& m)
+{
+    cv::raster<std::uint8_t> r;
+    r.extent = {m.rows, m.cols, 3};
+    r.values.assign(m.data, m.data + m.total() * 3);
+    return r;
+}
+
 /// A contact sheet: for the first held-out scene of each biome, the image and, for up to
 /// `per_scene` of its largest segments, the mask predicted from one click (green, the click a
 /// white dot) next to the ground truth (outlined in red), captioned with the IoU.
@@ -200,13 +209,7 @@ inline cv::raster<std::uint8_t> prompted_contact_sheet(nn::sam2::Sam2ImageModelI
         ::cv::Mat rgb(static_cast<int>(size), static_cast<int>(size), CV_8UC3, s.rgb.data_ptr());
         ::cv::Mat bgr;
         ::cv::cvtColor(rgb, bgr, ::cv::COLOR_RGB2BGR);
-        const auto tile_of = [](const ::cv::Mat& m) {
-            cv::raster<std::uint8_t> r;
-            r.extent = {m.rows, m.cols, 3};
-            r.values.assign(m.data, m.data + m.total() * 3);
-            return r;
-        };
-        tiles.push_back({std::string(synth::name_of(s.biome)), tile_of(bgr)});
+        tiles.push_back({std::string(synth::name_of(s.biome)), raster_of(bgr)});
         for (std::int64_t i = 0; i < k; ++i) {
             ::cv::Mat tile = bgr.clone();
             const auto p = pred.mask[i].to(torch::kUInt8).mul(255).contiguous();
@@ -223,7 +226,7 @@ inline cv::raster<std::uint8_t> prompted_contact_sheet(nn::sam2::Sam2ImageModelI
                          ::cv::Scalar(255, 255, 255), ::cv::FILLED);
             char caption[32];
             std::snprintf(caption, sizeof caption, "IoU %.2f", iou[i].item<double>());
-            tiles.push_back({caption, tile_of(tile)});
+            tiles.push_back({caption, raster_of(tile)});
         }
         const auto panel = cv::compose_panel(tiles, 192);
         rows.push_back(::cv::Mat(static_cast<int>(panel.extent.rows), static_cast<int>(panel.extent.cols), CV_8UC3,
@@ -242,10 +245,7 @@ inline cv::raster<std::uint8_t> prompted_contact_sheet(nn::sam2::Sam2ImageModelI
         r.copyTo(sheet(::cv::Rect(0, y, r.cols, r.rows)));
         y += r.rows;
     }
-    cv::raster<std::uint8_t> out;
-    out.extent = {sheet.rows, sheet.cols, 3};
-    out.values.assign(sheet.data, sheet.data + sheet.total() * 3);
-    return out;
+    return raster_of(sheet);
 }
 
 }  // namespace vita::app
