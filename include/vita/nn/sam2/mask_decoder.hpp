@@ -99,7 +99,8 @@ struct MaskDecoderOptions
 struct MaskDecoderOutput
 {
     torch::Tensor masks;                ///< (B, M, 4h, 4w) low-resolution mask logits; M = 3 or 1
-    torch::Tensor iou_pred;             ///< (B, M)
+    torch::Tensor iou_pred;             ///< (B, M): sigmoid(iou_logits) with iou_prediction_use_sigmoid, else iou_logits
+    torch::Tensor iou_logits;           ///< (B, M): the IoU head's output before the sigmoid
     torch::Tensor sam_tokens_out;       ///< (B, M', D) mask tokens (object pointers in the video model)
     torch::Tensor object_score_logits;  ///< (B, 1); 10 when pred_obj_scores is off
 };
@@ -108,7 +109,8 @@ struct MaskDecoderOutput
 /// src = image_embeddings + dense; (hs, src) = transformer(src, image_pe, tokens); then
 /// \f[ u = \mathrm{GELU}(\mathrm{dc}_2(\mathrm{GELU}(\mathrm{LN}(\mathrm{dc}_1(src) + f_{s1}))) + f_{s0}),\qquad
 ///     \mathrm{mask}_m = \mathrm{MLP}_m(hs_{mask_m}) \cdot u, \f]
-/// the skip features being added *before* each norm/activation; IoU = sigmoid(MLP(hs_iou)).
+/// the skip features being added *before* each norm/activation; IoU = sigmoid(MLP(hs_iou)) (the sigmoid
+/// with `iou_prediction_use_sigmoid`; `iou_logits` is the MLP's output).
 /// `conv_s0`/`conv_s1` are owned here (checkpoint keys) but applied by the image model to the
 /// FPN levels once per image (`Sam2ImageModel::encode_image`); `high_res_features` must already
 /// be projected.
@@ -134,8 +136,7 @@ public:
           output_hypernetworks_mlps(register_module("output_hypernetworks_mlps", make_hypernetworks(o))),
           iou_prediction_head(register_module(
               "iou_prediction_head",
-              Mlp(MlpOptions(o.transformer_dim(), o.iou_head_hidden_dim(), num_mask_tokens(), o.iou_head_depth())
-                      .sigmoid_output(o.iou_prediction_use_sigmoid()))))
+              Mlp(MlpOptions(o.transformer_dim(), o.iou_head_hidden_dim(), num_mask_tokens(), o.iou_head_depth()))))
     {
         check_arg(o.transformer_dim() > 0 && o.transformer_dim() % 8 == 0, "transformer_dim",
                   "must be a positive multiple of 8");
@@ -178,18 +179,20 @@ public:
                               bool multimask_output, bool repeat_image,
                               const std::vector<torch::Tensor>& high_res_features = {})
     {
-        auto [masks, iou_pred, mask_tokens_out, object_score_logits] = predict_masks(
+        auto [masks, iou_logits, mask_tokens_out, object_score_logits] = predict_masks(
             image_embeddings, image_pe, sparse_prompt_embeddings, dense_prompt_embeddings, repeat_image, high_res_features);
         MaskDecoderOutput out;
         if (multimask_output) {
             out.masks = masks.slice(1, 1);
-            out.iou_pred = iou_pred.slice(1, 1);
+            out.iou_logits = iou_logits.slice(1, 1);
         } else if (options.dynamic_multimask_via_stability() && !is_training()) {
-            std::tie(out.masks, out.iou_pred) = dynamic_multimask_via_stability(masks, iou_pred);
+            // the sigmoid is monotonic: selecting on the logits selects what the official code selects
+            std::tie(out.masks, out.iou_logits) = dynamic_multimask_via_stability(masks, iou_logits);
         } else {
             out.masks = masks.slice(1, 0, 1);
-            out.iou_pred = iou_pred.slice(1, 0, 1);
+            out.iou_logits = iou_logits.slice(1, 0, 1);
         }
+        out.iou_pred = options.iou_prediction_use_sigmoid() ? torch::sigmoid(out.iou_logits) : out.iou_logits;
         out.sam_tokens_out = multimask_output && options.use_multimask_token_for_obj_ptr()
                                  ? mask_tokens_out.slice(1, 1)
                                  : mask_tokens_out.slice(1, 0, 1);
@@ -271,11 +274,11 @@ private:
         const auto uc = upscaled.size(1), uh = upscaled.size(2), uw = upscaled.size(3);
         const auto masks = torch::matmul(hyper_in, upscaled.reshape({b, uc, uh * uw})).view({b, -1, uh, uw});
 
-        const auto iou_pred = iou_prediction_head(iou_token_out);
+        const auto iou_logits = iou_prediction_head(iou_token_out);
         const auto object_score_logits = options.pred_obj_scores()
                                              ? pred_obj_score_head.forward(hs.select(1, 0))
-                                             : torch::full({b, 1}, 10.0, iou_pred.options());
-        return {masks, iou_pred, mask_tokens_out, object_score_logits};
+                                             : torch::full({b, 1}, 10.0, iou_logits.options());
+        return {masks, iou_logits, mask_tokens_out, object_score_logits};
     }
 
     std::pair<torch::Tensor, torch::Tensor> dynamic_multimask_via_stability(const torch::Tensor& all_masks,

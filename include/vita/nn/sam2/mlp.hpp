@@ -54,17 +54,17 @@ struct MlpOptions
     TORCH_ARG(std::int64_t, output_dim);
     TORCH_ARG(std::int64_t, num_layers);            ///< >= 1 Linear layers
     TORCH_ARG(activation, act) = activation::relu;  ///< after every layer but the last
-    TORCH_ARG(bool, sigmoid_output) = false;        ///< a sigmoid after the last layer
 };
 
 /// `num_layers` Linear layers (with bias), the activation after all but the last:
-/// \f[ y = L_n(\phi(\dots\phi(L_1 x))), \f] then optionally a sigmoid.
+/// \f[ y = L_n(\phi(\dots\phi(L_1 x))). \f] (The official MLP's `sigmoid_output` is applied by
+/// its one user, the mask decoder, which also needs the IoU head's logits.)
 ///
 /// Shapes: x (..., input_dim) → (..., output_dim). Parameters `layers.{i}.weight/bias`.
 ///
 /// @code
-/// vita::nn::sam2::Mlp mlp(vita::nn::sam2::MlpOptions(256, 256, 4, 3).sigmoid_output(true));
-/// auto iou = mlp(torch::randn({1, 256}));
+/// vita::nn::sam2::Mlp mlp(vita::nn::sam2::MlpOptions(256, 256, 4, 3));
+/// auto y = mlp(torch::randn({1, 256}));
 /// @endcode
 class MlpImpl : public torch::nn::Module
 {
@@ -82,7 +82,7 @@ public:
             if (i + 1 < n)
                 x = options.act() == activation::relu ? torch::relu(x) : torch::gelu(x);
         }
-        return options.sigmoid_output() ? torch::sigmoid(x) : x;
+        return x;
     }
 
     MlpOptions options;

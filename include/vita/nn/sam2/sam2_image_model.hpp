@@ -40,6 +40,7 @@ struct Sam2Prediction
     torch::Tensor low_res_masks;        ///< (B, M, S/4, S/4) mask logits, not clamped; M = 3 (multimask) or 1
     torch::Tensor iou_predictions;      ///< (B, M)
     torch::Tensor object_score_logits;  ///< (B, 1); the image predictor does not apply it to the masks
+    torch::Tensor iou_logits;           ///< (B, M): the IoU head before its sigmoid (for a loss that must not saturate)
 };
 
 /// Single-image SAM2. Submodules and parameters carry the official state-dict names:
@@ -134,7 +135,7 @@ public:
                               std::to_string(b_img) + " (expected the same batch, or features of one image)");
         auto out = sam_mask_decoder(features.image_embed, sam_prompt_encoder->get_dense_pe(), emb.sparse, emb.dense,
                                     multimask_output, /*repeat_image=*/b_img == 1 && b > 1, features.high_res_feats);
-        return {out.masks, out.iou_pred, out.object_score_logits};
+        return {out.masks, out.iou_pred, out.object_score_logits, out.iou_logits};
     }
 
     /// `predict(encode_image(x), prompts, multimask_output)`.
