@@ -45,7 +45,7 @@ started=$SECONDS
 
 # 0. The foundation checkpoint, made once per configuration and build.
 foundation_args=(--config "$root/examples/ablations/sam2-micro.yaml" --steps 400 --warmup 20 --batch-size 4
-                 --masks-per-image 8 --corrections 2 --mask-only 1 --eval-scenes 6 --seed 0 --threads "$(nproc)")
+                 --masks-per-image 8 --corrections 2 --mask-only 1 --iou-loss kl --eval-scenes 6 --seed 0 --threads "$(nproc)")
 key=$({ cat "$root/examples/ablations/sam2-micro.yaml"; echo "${foundation_args[*]}"; cat "$vita";
         cat "$root"/build/release/lib/vita/vita-torch-commands.so; } | sha256sum | cut -c1-16)
 foundation="$root/build/foundation/$key"

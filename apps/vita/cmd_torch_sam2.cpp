@@ -295,7 +295,7 @@ struct pretrain_run
     std::int64_t mask_only = 2;
     double box_probability = 0.5;
     bool feed_back_mask = true;
-    std::string iou_loss = "l1";
+    std::string iou_loss = "kl";
     std::int64_t loss_size = 0;
     double lr_encoder = 1e-3, lr_decoder = 1e-3;
     double weight_decay = 0.1;
@@ -389,8 +389,10 @@ void pretrain(pretrain_run run)
             throw argument_error("argument '--out': '" + out.string() + "' already holds a run (last.pt); pass --resume "
                                  "to continue it or choose another folder");
     }
-    if (run.iou_loss != "l1" && run.iou_loss != "mse")
-        throw CLI::ValidationError("--iou-loss", "'" + run.iou_loss + "' is neither l1 (SAM2) nor mse (SAM)");
+    if (run.iou_loss != "l1" && run.iou_loss != "mse" && run.iou_loss != "kl")
+        throw CLI::ValidationError("--iou-loss", "'" + run.iou_loss + "' is none of l1 (SAM2), mse (SAM), kl");
+    if (!run.feed_back_mask && run.mask_only > 0)
+        throw CLI::ValidationError("--mask-only", "must be 0 with --feed-back-mask false (it would repeat the previous prediction)");
     const auto model_options = pretrain_model_options(run);
     if (run.threads > 0)
         at::set_num_threads(run.threads);
@@ -415,7 +417,9 @@ void pretrain(pretrain_run run)
     io.box = nn::pretrain::box_prompt::for_image(model_options.image_size());
     nn::pretrain::MaskLoss loss;
     loss.loss_size = run.loss_size;
-    loss.iou_loss = run.iou_loss == "l1" ? nn::pretrain::iou_regression::l1 : nn::pretrain::iou_regression::mse;
+    loss.iou_loss = run.iou_loss == "l1"    ? nn::pretrain::iou_regression::l1
+                    : run.iou_loss == "mse" ? nn::pretrain::iou_regression::mse
+                                            : nn::pretrain::iou_regression::kl;
 
     torch::manual_seed(run.seed);
     nn::pretrain::Sam2Pretrainer trainer(nn::sam2::Sam2ImageModel(model_options), o, run.steps, io, loss);
@@ -582,7 +586,7 @@ void add_sam2(CLI::App& parent)
         ->capture_default_str()->check(vita::app::greater_than(0));
     pt->add_option("--corrections", p.corrections, "corrective-click iterations after the first prompt (SAM: 8)")
         ->capture_default_str()->check(vita::app::at_least(0));
-    pt->add_option("--mask-only", p.mask_only, "iterations without a new click, the previous mask as prompt (SAM: 2)")
+    pt->add_option("--mask-only", p.mask_only, "iterations without a new click, the previous mask as prompt (SAM: 2; 0 with --feed-back-mask false)")
         ->capture_default_str()->check(vita::app::at_least(0));
     pt->add_option("--box-probability", p.box_probability, "chance that a step starts from boxes instead of clicks (SAM2: 0.5)")
         ->capture_default_str()->check(vita::app::in_interval({0}, {1}));
@@ -590,7 +594,10 @@ void add_sam2(CLI::App& parent)
                    "feed each prediction's low-res logits back as the next mask prompt: true = SAM's loop, false = "
                    "SAM2's (clicks only)")
         ->capture_default_str();
-    pt->add_option("--iou-loss", p.iou_loss, "IoU-head regression: l1 (SAM2) or mse (SAM)")->capture_default_str();
+    pt->add_option("--iou-loss", p.iou_loss,
+                   "IoU-head regression: kl (on the head's logits: does not saturate from random weights), l1 (SAM2) or "
+                   "mse (SAM)")
+        ->capture_default_str();
     pt->add_option("--loss-size", p.loss_size,
                    "side at which the mask losses are computed, 0 = the image's (SAM2); the decoder's grid S/4 is "
                    "~16x cheaper")

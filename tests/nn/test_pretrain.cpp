@@ -153,8 +153,9 @@ TEST_CASE("SAM2 mask loss: the formulas of SAM2's loss_fns, with the minimum ove
     auto iou = torch::rand({n, 3}).requires_grad_(true);
     auto obj = torch::randn({n, 1}).requires_grad_(true);
     const auto target = blob_masks(n, h, w, 9).to(torch::kFloat32);
-    const vp::MaskLoss loss;
-    const auto t = loss({logits, iou, obj}, target);
+    vp::MaskLoss loss;
+    loss.iou_loss = vp::iou_regression::l1;  // SAM2's
+    const auto t = loss({logits, iou, obj, {}}, target);
 
     // SAM2's formulas written out with plain torch operations.
     const auto up = vita::nn::vita_model::upsample_logits(logits.detach(), h, w);
@@ -195,10 +196,30 @@ TEST_CASE("SAM2 mask loss: the formulas of SAM2's loss_fns, with the minimum ove
     vp::MaskLoss sam = loss;
     sam.iou_loss = vp::iou_regression::mse;
     sam.supervise_all_iou = false;
-    const auto t2 = sam({logits.detach(), iou.detach(), obj.detach()}, target);
+    const auto t2 = sam({logits.detach(), iou.detach(), obj.detach(), {}}, target);
     const auto mse_best = (iou.detach() - u).pow(2).gather(1, best.view({n, 1})).mean();
     CHECK(t2.iou.item<double>() == Approx(mse_best.item<double>()).epsilon(1e-5));
-    CHECK_THROWS_AS(loss({logits.detach(), iou.detach().slice(1, 0, 2), obj.detach()}, target), vita::shape_error);
+
+    // kl: u log(u / σ(z)) + (1 − u) log((1 − u) / (1 − σ(z))) on the IoU logits, written out.
+    vp::MaskLoss kl = loss;
+    kl.iou_loss = vp::iou_regression::kl;
+    CHECK_THROWS_WITH(kl({logits.detach(), iou.detach(), obj.detach(), {}}, target), Contains("iou_logits"));
+    auto z = (torch::randn({n, 3}) * 2).requires_grad_(true);
+    const auto q = torch::sigmoid(z.detach());
+    const auto expected_kl = (torch::xlogy(u, u) - u * q.log() + torch::xlogy(1 - u, 1 - u) - (1 - u) * (1 - q).log()).mean(1).mean();
+    CHECK(kl({logits.detach(), iou.detach(), obj.detach(), z}, target).iou.item<double>() ==
+          Approx(expected_kl.item<double>()).epsilon(1e-5));
+    CHECK(kl({logits.detach(), iou.detach(), obj.detach(), torch::logit(u.clamp(1e-6, 1 - 1e-6))}, target).iou.item<double>() ==
+          Approx(0.0).margin(1e-4));  // exact predictions cost nothing
+    // Saturated far from the truth (σ(−120) = 0 in float): kl's gradient is σ(z) − u, L1's through the sigmoid vanishes.
+    REQUIRE(u.max().item<double>() > 0);
+    auto saturated = torch::full({n, 3}, -120.0).requires_grad_(true);
+    kl({logits.detach(), torch::sigmoid(saturated), obj.detach(), saturated}, target).iou.backward();
+    CHECK(torch::allclose(saturated.grad(), -u / (n * 3), 1e-5, 1e-7));
+    auto saturated_l1 = torch::full({n, 3}, -120.0).requires_grad_(true);
+    loss({logits.detach(), torch::sigmoid(saturated_l1), obj.detach(), {}}, target).iou.backward();
+    CHECK(saturated_l1.grad().abs().max().item<double>() < 1e-30);
+    CHECK_THROWS_AS(loss({logits.detach(), iou.detach().slice(1, 0, 2), obj.detach(), {}}, target), vita::shape_error);
 }
 
 TEST_CASE("interactive loop: 1 + corrections + mask-only predictions, losses summed, the encoder trained once",
@@ -224,6 +245,13 @@ TEST_CASE("interactive loop: 1 + corrections + mask-only predictions, losses sum
 
     CHECK_THROWS_WITH(vp::interactive_loss(*model, model->encode_image(x), torch::tensor({0, 0, 1, 2}), masks, o, {}, gen),
                       Contains("owner"));
+
+    // SAM2's clicks-only loop: a mask-only iteration would repeat the previous prediction, so it is refused.
+    o.feed_back_mask = false;
+    CHECK_THROWS_AS(vp::interactive_loss(*model, model->encode_image(x), owner, masks, o, {}, gen), vita::argument_error);
+    CHECK_THROWS_WITH(vp::interactive_loss(*model, model->encode_image(x), owner, masks, o, {}, gen), Contains("mask_only"));
+    o.mask_only = 0;
+    CHECK(vp::interactive_loss(*model, model->encode_image(x), owner, masks, o, {}, gen).iterations == 4);
 }
 
 TEST_CASE("pretraining lowers the loss on a fixed batch and resumes bit for bit", "[nn][pretrain]")

@@ -127,6 +127,8 @@ if [ "$with_sam2" = 1 ]; then
     done
     bounded --box-probability 1.5 "in [0, 1]" -- "${pretrain[@]}"
     bounded --final-lr-ratio -0.5 "in [0, 1]" -- "${pretrain[@]}"
+    expect 2 "--mask-only: must be 0 with --feed-back-mask false" -- "${pretrain[@]}" --feed-back-mask false
+    expect 2 "--iou-loss: 'huber' is none of l1 (SAM2), mse (SAM), kl" -- "${pretrain[@]}" --iou-loss huber
 fi
 expect 2 "vita: error: A subcommand is required (see 'vita data --help')" -- "$vita" data
 expect 2 "vita: error: --dataset is required (see 'vita data check --help')" -- "$vita" data check --root "$work"

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <set>
+#include <string>
 #include <vector>
 
 #include <torch/torch.h>
@@ -36,7 +37,8 @@ namespace vita::nn::pretrain {
 /// the previous iteration as an additional prompt") its low-resolution logits are the next mask
 /// prompt, detached, so the iterations share gradients only through the image features (a
 /// choice: SAM does not say); without it (SAM2's `_iter_correct_pt_sampling` adds clicks only)
-/// every iteration sees the clicks alone, and a mask-only iteration repeats the previous prompt.
+/// every iteration sees the clicks alone, so `mask_only` must then be 0 (an iteration without a new
+/// click would repeat the previous prediction exactly: its cost, and its loss counted twice).
 struct InteractiveOptions
 {
     std::int64_t corrections = 8;   ///< ≥ 0
@@ -50,6 +52,9 @@ struct InteractiveOptions
         check_at_least(corrections, std::int64_t{0}, "corrections");
         check_at_least(mask_only, std::int64_t{0}, "mask_only");
         check_arg(box_probability >= 0 && box_probability <= 1, "box_probability", "must be in [0, 1]");
+        check_arg(feed_back_mask || mask_only == 0, "mask_only",
+                  "is " + std::to_string(mask_only) +
+                      " but must be 0 without feed_back_mask (a mask-only iteration would repeat the previous prediction)");
     }
 };
 
