@@ -3,8 +3,8 @@
 mean over test domains (IoU, precision, recall, AP of T at 0.5, in %), and for each claim of the
 paper's Sec. IV-D the paired difference over seeds with a 95 % Student-t interval, read as
 "holds" (the interval lies on the paper's side of 0), "does not hold" (it lies on the other side)
-or "not resolved" (it contains 0). With one seed there is no interval: every claim is "not
-resolved" and the differences are printed as they are.
+or "not resolved" (it contains 0); then the same differences per test domain. With one seed
+there is no interval: every claim is "not resolved" and the differences are printed as they are.
 
     python3 scripts/ablation_stats.py SEED_DIR [SEED_DIR ...]   # each SEED_DIR/<variant>/eval/report.json
 
@@ -47,6 +47,10 @@ def interval(diffs):
         return m, None
     half = t_quantile(len(diffs) - 1) * statistics.stdev(diffs) / math.sqrt(len(diffs))
     return m, (m - half, m + half)
+
+
+def interval_text(ci):
+    return f"[{ci[0]:+.1f}, {ci[1]:+.1f}]" if ci else "-"
 
 
 def verdict(ci):
@@ -99,10 +103,20 @@ def main():
     print("| claim | paper | here (mean) | 95 % interval | reading |")
     print("|---|---:|---:|---|---|")
     for label, better, base, metric, paper in CLAIMS:
-        diffs = [value(a, metric) - value(b, metric) for a, b in zip(reports[better], reports[base])]
-        m, ci = interval(diffs)
-        ci_text = f"[{ci[0]:+.1f}, {ci[1]:+.1f}]" if ci else "-"
-        print(f"| {label} | {paper:+.1f} | {m:+.1f} | {ci_text} | {verdict(ci)} |")
+        m, ci = interval([value(a, metric) - value(b, metric) for a, b in zip(reports[better], reports[base])])
+        print(f"| {label} | {paper:+.1f} | {m:+.1f} | {interval_text(ci)} | {verdict(ci)} |")
+    print(f"\n## The same claims per test domain (the reading above is the mean over the domains; this one "
+          "shows where an effect comes from): mean [95 % interval], points\n")
+    print("| claim | " + " | ".join(domains) + " |")
+    print("|---|" + "---|" * len(domains))
+    for label, better, base, metric, _ in CLAIMS:
+        cells = []
+        for d in domains:
+            pairs = [(a["domains"][d], b["domains"][d]) for a, b in zip(reports[better], reports[base])
+                     if d in a["domains"] and d in b["domains"]]
+            m, ci = interval([100 * (a[metric] - b[metric]) for a, b in pairs]) if pairs else (None, None)
+            cells.append("-" if m is None else f"{m:+.1f} {interval_text(ci)}")
+        print(f"| {label} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":
