@@ -108,6 +108,10 @@ TEST_CASE("Single-mask output falls back to the best multimask output when unsta
     // The golden single-mask logits have stability 0.44 < 0.98, so the mask with the highest IoU among 1..3 is taken.
     const auto best = multi.iou_predictions.argmax(1).item<std::int64_t>();
     CHECK(max_abs_diff(single.low_res_masks, multi.low_res_masks.slice(1, best, best + 1)) == 0.0);
+    // The IoU logits travel with the selection: the official scores are their sigmoid, mask for mask.
+    for (const auto* p : {&multi, &single})
+        CHECK(max_abs_diff(torch::sigmoid(p->iou_logits), p->iou_predictions) < 1e-6);
+    CHECK(max_abs_diff(single.iou_logits, multi.iou_logits.slice(1, best, best + 1)) == 0.0);
     model->train();  // the fallback only acts in eval mode: training returns mask token 0
     const auto train = model->predict(f, prompts, false);
     CHECK(max_abs_diff(train.low_res_masks, single.low_res_masks) > 0.0);
