@@ -43,6 +43,7 @@
 #include <vita/version.hpp>
 
 #include "commands.hpp"
+#include "compute_threads.hpp"
 #include "numeric_option.hpp"
 #include "progress.hpp"
 #include "registry.hpp"
@@ -456,6 +457,7 @@ void pretrain(pretrain_run run)
                         static_cast<long long>(before.rows.back().masks));
         }
     }
+    std::printf("  threads: %s\n", compute_threads().c_str());
     if (run.eval_scenes > 0 && std::filesystem::exists(untrained_json)) {
         std::ifstream in(untrained_json);
         const auto j = nlohmann::json::parse(in, nullptr, false);

@@ -46,6 +46,7 @@
 #include <vita/version.hpp>
 
 #include "commands.hpp"
+#include "compute_threads.hpp"
 #include "config_file.hpp"
 #include "launch.hpp"
 #include "numeric_option.hpp"
@@ -252,6 +253,7 @@ void train(const train_run& run)
         static_cast<long long>(options.batch_size), static_cast<long long>(options.accumulate),
         static_cast<long long>(world), micro, static_cast<long long>(steps_per_epoch),
         static_cast<long long>(options.epochs), static_cast<long long>(planned), run.device.c_str());
+    say("vita train: threads: %s\n", compute_threads().c_str());
     if (world > 1)
         say("vita train: rank 0 of %lld (%s), gradients all-reduced in %zu buckets, %zu bytes per step\n",
             static_cast<long long>(world), ctx.backend().c_str(), reducer.bucket_count(), reducer.bytes_per_step());

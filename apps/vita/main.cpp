@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <functional>
 #include <stdexcept>
@@ -102,11 +103,22 @@ void load_module(vita::app::module m)
     }
 }
 
+/// One OpenBLAS thread unless the environment says otherwise. The modules link OpenBLAS (through
+/// LibTorch and OpenCV), whose pthread build starts a thread per core on top of LibTorch's own
+/// intra-op threads (`--threads`) and of the commands' workers; on two cores that oversubscription
+/// made `vita sam2 pretrain` 2.7x slower (docs/performance.md, "OpenBLAS threads"). OpenBLAS reads
+/// the variable when it is loaded, so it is set before any module is.
+void one_blas_thread_unless_set()
+{
+    setenv("OPENBLAS_NUM_THREADS", "1", /*overwrite=*/0);
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
 {
     vita::keep_large_allocations_in_heap();  // image-sized arrays: see <vita/core/memory.hpp>
+    one_blas_thread_unless_set();
     vita::app::program_arguments().assign(argv, argv + argc);
     CLI::App app{"vita: reliable traversability estimation from a single RGB image"};
     app.set_version_flag("--version", vita::version_string);

@@ -8,7 +8,8 @@
 #    sam2.yaml, and `vita model init --init sam2.pt` initialises a ViTA model of that trunk from it;
 # 2. the same seed gives the same sam2.pt, byte for byte; a run stopped by SIGINT (exit status 130
 #    after writing last.pt) and resumed ends with the same sam2.pt;
-# 3. a second run into the same folder is refused without --resume.
+# 3. a second run into the same folder is refused without --resume;
+# 4. OpenBLAS computes on one thread unless OPENBLAS_NUM_THREADS says otherwise, and the log says so.
 set -euo pipefail
 vita=$1
 work=$2
@@ -31,7 +32,7 @@ pretrain() {  # with exec_pretrain=1 (in a subshell) the program replaces the sh
     --corrections 1 --mask-only 1 --eval-scenes "$evals" --log-every 1 --threads 1 --seed 4 "$@"
 }
 
-pretrain --out "$work/run" > "$work/run.log"
+(unset OPENBLAS_NUM_THREADS; pretrain --out "$work/run") > "$work/run.log"
 for f in sam2.pt sam2.yaml last.pt run.json metrics.jsonl eval.json eval.md loss_curves.png contact_sheet.png; do
   test -s "$work/run/$f"
 done
@@ -110,6 +111,17 @@ grep -q "interrupted at step [1-9]" "$work/interrupted.log"
 cmp "$work/straight/sam2.pt" "$work/interrupted/sam2.pt"
 steps=6
 evals=1
+
+# OpenBLAS threads: one by default (the run above had no OPENBLAS_NUM_THREADS), the user's choice otherwise.
+if ! grep -q "threads: LibTorch 1 (intra-op), no OpenBLAS" "$work/run.log"; then
+  grep -q "threads: LibTorch 1 (intra-op), OpenBLAS 1$" "$work/run.log"
+  steps=2
+  evals=0
+  OPENBLAS_NUM_THREADS=2 pretrain --out "$work/blas2" > "$work/blas2.log"
+  grep -q "threads: LibTorch 1 (intra-op), OpenBLAS 2$" "$work/blas2.log"
+  steps=6
+  evals=1
+fi
 
 # A finished run is not overwritten.
 set +e
