@@ -11,6 +11,7 @@
 # 3. a second run into the same folder is refused without --resume;
 # 4. OpenBLAS computes on one thread unless OPENBLAS_NUM_THREADS says otherwise, and the log says so.
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/interrupt.sh"
 vita=$1
 work=$2
 micro=$3
@@ -94,18 +95,7 @@ steps=60
 evals=0
 pretrain --out "$work/straight" > /dev/null
 (exec_pretrain=1; pretrain --out "$work/interrupted") > "$work/interrupted.log" &
-pid=$!
-for _ in $(seq 2400); do
-  grep -q '"step":2' "$work/interrupted/metrics.jsonl" 2>/dev/null && break
-  sleep 0.05
-done
-kill -INT "$pid"
-set +e
-wait "$pid"
-rc=$?
-set -e
-if [ "$rc" -ne 130 ]; then echo "SIGINT: exit status $rc, expected 130" >&2; cat "$work/interrupted.log" >&2; exit 1; fi
-grep -q "interrupted at step" "$work/interrupted.log"
+interrupt_when '"step":2' "$work/interrupted/metrics.jsonl" $! "$work/interrupted.log"
 "$vita" sam2 pretrain --out "$work/interrupted" --resume --threads 1 > /dev/null
 grep -q "interrupted at step [1-9]" "$work/interrupted.log"
 cmp "$work/straight/sam2.pt" "$work/interrupted/sam2.pt"

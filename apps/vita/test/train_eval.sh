@@ -11,6 +11,7 @@
 # 4. broken data (a corrupt image) fails before training with the file named;
 # 5. `vita diversity` compares two strategies' token and variance maps and refuses a one-token model.
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/interrupt.sh"
 vita=$1
 work=$2
 rm -rf "$work"
@@ -119,18 +120,7 @@ cmp "$work/straight/last.pt" "$work/killed/last.pt"
 # with the straight run's last.pt.
 "$vita" train --config a5-vita-cpu --config "$work/micro.yaml" --config "$work/kill.yaml" --data "$work/data" \
   --out "$work/interrupted" --threads 1 --workers 1 > "$work/interrupted.log" &
-pid=$!
-for _ in $(seq 1200); do
-  grep -q " step 5/" "$work/interrupted.log" 2>/dev/null && break
-  sleep 0.05
-done
-kill -INT "$pid"
-set +e
-wait "$pid"
-rc=$?
-set -e
-if [ "$rc" -ne 130 ]; then echo "SIGINT: exit status $rc, expected 130" >&2; cat "$work/interrupted.log" >&2; exit 1; fi
-grep -q "interrupted at step" "$work/interrupted.log"
+interrupt_when " step 5/" "$work/interrupted.log" $! "$work/interrupted.log"
 "$vita" train --out "$work/interrupted" --data "$work/data" --resume --threads 1 --workers 1 >/dev/null
 cmp "$work/straight/last.pt" "$work/interrupted/last.pt"
 
